@@ -52,8 +52,10 @@ Algorithm of one step (Koshizuka & Oka 1996; paper §2.1), Δt given:
 2. u** from (I − Δt ν∇²) u** = u*   (implicit; explicit u** = u* + Δt ν∇²u if
    ``viscosity="explicit"`` or the diffusion number ν_max Δt/l0² < visc_implicit_min)
 3. r* = r + Δt u**; collision guard at r* (pool.collision), r* += Δt Δu_col
-4. n*, free surface at r* (pool.free_surface)
-5. PPE with the Tanaka–Masunaga mixed source and quasi-compressibility, CSR in numba,
+4. n*, free surface at r* (pool.free_surface; none if ``free_surface=False``)
+5. PPE with the Tanaka–Masunaga mixed source (velocity divergence of ``divergence``;
+   density-term weight γ, scaled by the step's Courant number if ``gamma_scaling=
+   "courant"``) and quasi-compressibility, CSR in numba,
    CG preconditioned with modified D-ILU by Eisenstat's trick (default), relaxed MILU(0),
    MILU(0) of a row-sum-lumped sparser copy, or Jacobi, warm-started from the previous
    pressure, ||b − A p|| ≤ ppe_rtol ||b|| (default 1e-6)
@@ -101,7 +103,8 @@ import numpy as np
 from .collision import collision_velocity_change
 from .free_surface import detect_free_surface
 from .guards import FlowDivergence, check_flow_state, raise_if_bad  # noqa: F401 (re-export)
-from .mps import lattice_constants, number_density_serial, vector_divergence
+from .mps import (lattice_constants, number_density_serial, vector_divergence,
+                  vector_divergence_corrected)
 from .neighbors import cell_sort
 from .particles import FLUID, SOLID, Particles
 from .pressure import (assemble_ppe, gather_unknowns, milu0, pcg_jacobi, pcg_mdilu,
@@ -144,6 +147,18 @@ class FlowParams:
     distance / l0 (0.9, see the module docstring), restitution; skin_factor: Verlet skin / l0 of the cached neighbour list; dt_max [s]
     ceiling; courant; domain (xmin, xmax, ymin, ymax) [m] for the guard (None: no box);
     n_max_ratio: guard on n*/n0; u_max_guard [m s-1].
+    free_surface: detect free-surface particles (False for a closed, full box: no Dirichlet
+    pressure anywhere). divergence: velocity divergence of the PPE source — "plain" (Eq. 2
+    vector form, default), "corrected" (:func:`pool.mps.vector_divergence_corrected`, exact
+    for linear fields on any arrangement) or "interior" (corrected for particles whose
+    neighbours within re_n are all FLUID, plain next to walls); in a Lagrangian cavity the
+    particles are sheared into an anisotropic arrangement where the plain divergence of the
+    shear flow is wrong by an l0-independent factor (pool.validation.cavity_3_3).
+    gamma_scaling: "none" (γ every step) or "courant": γ min(1, u_max Δt/(courant l0)),
+    u_max the largest FLUID speed at the start of the step — the density term relaxes a
+    density error over a fixed advective time instead of a fixed number of steps, which
+    matters where Δt is not Courant-limited (the cavity's conduction-limited step made the
+    fixed-γ kicks grow as 1/l0; pool.validation.cavity_3_3.Cavity.density_gamma).
     """
 
     l0: float
@@ -179,6 +194,9 @@ class FlowParams:
     domain: tuple | None = None
     n_max_ratio: float = 3.0
     u_max_guard: float = 1e3
+    free_surface: bool = True
+    divergence: str = "plain"
+    gamma_scaling: str = "none"
     re_n: float = field(init=False)
     re_lap: float = field(init=False)
     n0_n: float = field(init=False)
@@ -201,6 +219,12 @@ class FlowParams:
             raise ValueError("FlowParams.ppe_preconditioner must be 'mdilu', 'milu_sparse', "
                              "'milu' or 'jacobi', "
                              f"got {self.ppe_preconditioner!r}")
+        if self.divergence not in ("plain", "corrected", "interior"):
+            raise ValueError("FlowParams.divergence must be 'plain', 'corrected' or 'interior', "
+                             f"got {self.divergence!r}")
+        if self.gamma_scaling not in ("none", "courant"):
+            raise ValueError("FlowParams.gamma_scaling must be 'none' or 'courant', "
+                             f"got {self.gamma_scaling!r}")
         if self.re_lap_factor < self.re_n_factor:
             raise ValueError("FlowParams.re_lap_factor must be >= re_n_factor")
         self.gravity = (float(self.gravity[0]), float(self.gravity[1]))
@@ -386,6 +410,45 @@ class FlowWorkspace:
             self.timers[k] = 0.0
 
 
+@nb.njit(cache=True)
+def _near_wall(kind, indptr, indices):
+    """True for particles that are not FLUID or have a non-FLUID neighbour in the list."""
+    n = kind.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    for i in range(n):
+        if kind[i] != FLUID:
+            out[i] = True
+            continue
+        for k in range(indptr[i], indptr[i + 1]):
+            if kind[indices[k]] != FLUID:
+                out[i] = True
+                break
+    return out
+
+
+def ppe_divergence(p, vel, pos, kind, indptr, indices):
+    """Velocity divergence [s-1] of the PPE source as ``p.divergence`` names it (FlowParams);
+    ``indptr``/``indices``: pairs within re_n at ``pos``."""
+    vel = np.ascontiguousarray(vel)
+    if p.divergence == "plain":
+        return vector_divergence(vel, pos, indptr, indices, p.re_n, p.n0_n)
+    div = vector_divergence_corrected(vel, pos, indptr, indices, p.re_n, p.n0_n)
+    if p.divergence == "interior":
+        plain = vector_divergence(vel, pos, indptr, indices, p.re_n, p.n0_n)
+        div = np.where(_near_wall(kind, indptr, indices), plain, div)
+    return div
+
+
+def density_gamma(p, vel, kind, dt):
+    """Weight γ of the number-density term of the PPE source for a step of ``dt`` [s]
+    (``p.gamma_scaling``, FlowParams)."""
+    if p.gamma_scaling == "none":
+        return p.gamma
+    fl = kind == FLUID
+    umax = float(np.sqrt((vel[fl] ** 2).sum(axis=1).max())) if fl.any() else 0.0
+    return p.gamma * min(1.0, umax * dt / (p.courant * p.l0))
+
+
 def _as_nu(nu, n):
     if nu is None:
         return np.full(n, 1.0e-6)
@@ -457,13 +520,16 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
                  np.zeros(n), state)
     rebuilt = ws.update_neighbors(state.pos)
     ip, ix = ws.indptr, ws.indices
+    gamma = density_gamma(p, state.vel, kind, dt)
 
     # 1-2: explicit terms, viscosity
     u1 = _explicit_velocity(state.vel, kind, extra, p.gravity[0], p.gravity[1], dt)
     visc_it = 0
     nu_max = float(nu.max()) if n else 0.0
     d_visc = nu_max * dt / (p.l0 * p.l0)
-    if p.viscosity == "implicit" and d_visc >= p.visc_implicit_min:
+    if nu_max == 0.0:                   # inviscid, or the caller passes ν∇²u in extra_accel
+        u2 = u1
+    elif p.viscosity == "implicit" and d_visc >= p.visc_implicit_min:
         u2, visc_it = implicit_viscosity(u1, state.pos, kind, nu, ip, ix, p.re_lap,
                                          p.n0_lap, p.lam_lap, dt, p.visc_rtol, 200)
     else:
@@ -483,10 +549,13 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     jp, jx = filter_neighbors(r1, ip, ix, p.re_n)  # pairs within re_n at r*
     # 4: number density, free surface
     nd = number_density_serial(r1, jp, jx, p.re_n)
-    surf = detect_free_surface(r1, kind, nd, jp, jx, p.re_n, p.n0_n, p.beta, p.beta_low,
-                               p.f_min, p.wall_surface)
-    div = vector_divergence(u2, r1, jp, jx, p.re_n, p.n0_n)
-    src = ppe_source(div, nd, p.n0_n, dt, p.gamma, p.div_weight)
+    if p.free_surface:
+        surf = detect_free_surface(r1, kind, nd, jp, jx, p.re_n, p.n0_n, p.beta, p.beta_low,
+                                   p.f_min, p.wall_surface)
+    else:
+        surf = np.zeros(n, dtype=np.int8)
+    div = ppe_divergence(p, u2, r1, kind, jp, jx)
+    src = ppe_source(div, nd, p.n0_n, dt, gamma, p.div_weight)
     t_asm = time.perf_counter()
     idx, a_ptr, a_idx, a_val, b = assemble_ppe(r1, kind, surf, p_dir, src, ip, ix, p.re_lap,
                                                p.n0_lap, p.lam_lap, p.rho,

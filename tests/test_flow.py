@@ -224,6 +224,43 @@ def test_params_errors_name_the_key():
         FlowParams(l0=0.0)
     with pytest.raises(ValueError, match="FlowParams.ppe_rtol"):
         FlowParams(l0=0.01, ppe_rtol=2.0)
+    with pytest.raises(ValueError, match="FlowParams.divergence"):
+        FlowParams(l0=0.01, divergence="exact")
+    with pytest.raises(ValueError, match="FlowParams.gamma_scaling"):
+        FlowParams(l0=0.01, gamma_scaling="cfl")
+
+
+def test_ppe_source_options_divergence_and_gamma():
+    """The PPE-source options the closed cavity uses (pool.validation.cavity_3_3):
+    "corrected" and "interior" divergences are exact for a linear velocity field on a
+    disordered set (the plain Eq. 2 form is not), "interior" falls back to the plain form
+    next to a wall; gamma_scaling "courant" is γ min(1, u_max Δt/(C l0))."""
+    from pool.flow import density_gamma, filter_neighbors, ppe_divergence
+
+    l0 = 0.01
+    rng = np.random.default_rng(0)
+    pos = square_lattice(12, 12, l0) + rng.uniform(-0.15, 0.15, (144, 2)) * l0
+    pos = np.ascontiguousarray(pos)
+    kind = np.full(144, FLUID, dtype=np.int8)
+    kind[:12] = WALL                                    # bottom row
+    vel = np.ascontiguousarray(np.c_[2.0 * pos[:, 0] + pos[:, 1], -pos[:, 1]])   # div = 1 s-1
+    ip, ix = neighbor_list_serial(pos, 2.1 * l0)
+    inner = np.all(np.abs(pos - pos.mean(axis=0)) < 2.5 * l0, axis=1)
+    div = {}
+    for mode in ("plain", "corrected", "interior"):
+        p = FlowParams(l0=l0, divergence=mode)
+        jp, jx = filter_neighbors(pos, ip, ix, p.re_n)
+        div[mode] = ppe_divergence(p, vel, pos, kind, jp, jx)
+    np.testing.assert_allclose(div["corrected"][inner], 1.0, rtol=1e-10)
+    np.testing.assert_allclose(div["interior"][inner], 1.0, rtol=1e-10)
+    assert np.abs(div["plain"][inner] - 1.0).max() > 0.01
+    np.testing.assert_array_equal(div["interior"][:12], div["plain"][:12])   # the wall row
+    p = FlowParams(l0=l0, gamma=0.01, courant=0.2, gamma_scaling="courant")
+    v = np.zeros((144, 2))
+    v[50, 0] = 0.5                                       # u_max = 0.5 m/s
+    assert density_gamma(p, v, kind, 1e-3) == pytest.approx(0.01 * 0.5e-3 / (0.2 * l0))
+    assert density_gamma(p, v, kind, 1.0) == 0.01
+    assert density_gamma(FlowParams(l0=l0, gamma=0.01), v, kind, 1e-3) == 0.01
 
 
 def test_ppe_matrix_symmetric_and_solvers_agree():

@@ -8,9 +8,10 @@ kg m-3, k = 26.3e-3 W m-1 K-1, c_p = 1007 J kg-1 K-1, β = 3.75e-3 K-1, so
 (the paper varied the hot-wall temperature; only differences matter). Reference: de Vahl
 Davis (1983) benchmark (shared/data/benchmarks.md), velocities in units of α/L.
 
-MPS model (default, ``viscous="lsq"``): per step (:func:`cavity_flow_step`, the stages of
-:func:`pool.flow.flow_step` from the project's kernels: collision guard, Tanaka–Masunaga
-PPE with quasi-compressibility, MILU(0)-PCG, corrected pressure gradient, divergence guard)
+MPS model (default, ``viscous="lsq"``): per step :func:`pool.flow.flow_step` with the
+FlowParams options named below (collision guard, Tanaka–Masunaga PPE with
+quasi-compressibility, MILU(0)-PCG, corrected pressure gradient, divergence guard; no free
+surface, ``free_surface=False``; its own viscous stage off, ν∇²u passed as an acceleration)
 
   u** = u + Δt [a_b + ν∇²u],   PPE,   u = u** − (Δt/ρ)∇P,
 
@@ -42,7 +43,7 @@ the lattice constants n0, λ carry errors that do not vanish with l0:
   1.019), which made the wall Nusselt numbers 2 % above the cavity average.
 
 And one parameter: the weight γ of the number-density term of the PPE source is scaled
-with the Courant number of the step (:meth:`Cavity.density_gamma`): the cavity's step is
+with the Courant number of the step (``FlowParams.gamma_scaling = "courant"``, :func:`pool.flow.density_gamma`): the cavity's step is
 the conduction limit Δt ∝ l0², far below the advective one at Ra 1e3, and a fixed
 per-step γ then kicks the particles with velocities ∝ γ ε l0/Δt that grow as 1/l0 relative
 to the flow; their dissipation made the Ra 1e3 velocities fall with refinement (fixed γ:
@@ -130,16 +131,10 @@ from pathlib import Path
 import numba as nb
 import numpy as np
 
-from coupling.summary import Row, relative_row, write_rows
+from coupling.summary import relative_row, write_rows
 from pool.buoyancy import boussinesq_acceleration
-from pool.flow import (FlowParams, FlowWorkspace, filter_neighbors, flow_step,
-                       neighbor_list_serial, solve_ppe)
-from pool.collision import collision_velocity_change
-from pool.guards import check_flow_state, raise_if_bad
-from pool.mps import (number_density_serial, vector_divergence,
-                      vector_divergence_corrected, weight)
-from pool.pressure import (assemble_ppe, gather_unknowns,
-                           ppe_source, pressure_gradient_corrected, scatter_pressure)
+from pool.flow import FlowParams, FlowWorkspace, flow_step, neighbor_list_serial
+from pool.mps import weight
 from pool.particles import DUMMY, FLUID, WALL, Particles, square_lattice
 from pool.thermal import heat_conduction
 from pool.timestep import stable_dt
@@ -302,95 +297,6 @@ def wall_heat_flow(T, pos, kind, side, n_fluid, indptr, indices, re, S, k, vol):
     return q_left, q_right
 
 
-@nb.njit(cache=True)
-def _near_wall(kind, indptr, indices):
-    """True for particles that are not FLUID or have a non-FLUID neighbour in the list."""
-    n = kind.shape[0]
-    out = np.zeros(n, dtype=np.bool_)
-    for i in range(n):
-        if kind[i] != FLUID:
-            out[i] = True
-            continue
-        for k in range(indptr[i], indptr[i + 1]):
-            if kind[indices[k]] != FLUID:
-                out[i] = True
-                break
-    return out
-
-
-def _fluid_rows(kind):
-    return (kind == FLUID)[:, None]
-
-
-def cavity_flow_step(state: Particles, p: FlowParams, dt: float, ws: FlowWorkspace, accel,
-                     divergence="corrected", gamma=None):
-    """One incompressible MPS step of the closed, full cavity [SI], the stages of
-    :func:`pool.flow.flow_step` (see its module docstring) with two differences:
-
-    * the viscous term is not a stage of its own: the caller passes ν∇²u (least-squares
-      Laplacian with mirror walls) in ``accel`` [m s-2] with the buoyancy, u** = u + Δt a;
-    * the velocity divergence in the PPE source: ``divergence="interior"`` (default) the
-      corrected one (:func:`pool.mps.vector_divergence_corrected`) for particles with only
-      FLUID neighbours, the plain Eq. 2 vector form next to walls; ``"corrected"``
-      everywhere; ``"plain"`` everywhere (the flow step's). In a Lagrangian cavity the
-      particles are sheared into an anisotropic arrangement, where the plain divergence
-      of the shear flow is wrong by an l0-independent factor (module docstring).
-
-    No free surface (closed box), no Dirichlet pressure: the PPE (Tanaka–Masunaga source,
-    quasi-compressibility, MILU(0)-PCG with the factor reuse of the flow step) has WALL
-    and FLUID unknowns. Collision guard, corrected pressure gradient and the divergence
-    guard as in the flow step. Updates state.pos, state.vel, state.pressure.
-    """
-    n = state.n
-    kind = state.kind
-    dom = np.asarray(p.domain, dtype=np.float64)
-    code, bad = check_flow_state(state.pos, state.vel, state.pressure, kind, np.zeros(n),
-                                 p.n0_n, p.n_max_ratio, dom, p.u_max_guard)
-    raise_if_bad(code, bad, ws.step, state.pos, state.vel, state.pressure, kind,
-                 np.zeros(n), state)
-    fl = _fluid_rows(kind)
-    ws.update_neighbors(state.pos)
-    u2 = np.where(fl, state.vel + dt * accel, state.vel)
-    r1 = np.where(fl, state.pos + dt * u2, state.pos)
-    ws.update_neighbors(r1)
-    dv = collision_velocity_change(r1, u2, kind, ws.indptr, ws.indices,
-                                   p.col_dist_factor * p.l0, p.restitution)
-    u2 = u2 + dv
-    r1 = np.ascontiguousarray(np.where(fl, r1 + dt * dv, r1))
-    ws.update_neighbors(r1)
-    ip, ix = ws.indptr, ws.indices
-    jp, jx = filter_neighbors(r1, ip, ix, p.re_n)
-    nd = number_density_serial(r1, jp, jx, p.re_n)
-    surf = np.zeros(n, dtype=np.int8)
-    p_dir = np.zeros(n)
-    if divergence == "corrected":
-        div = vector_divergence_corrected(np.ascontiguousarray(u2), r1, jp, jx, p.re_n, p.n0_n)
-    elif divergence == "interior":
-        div = vector_divergence_corrected(np.ascontiguousarray(u2), r1, jp, jx, p.re_n, p.n0_n)
-        div0 = vector_divergence(np.ascontiguousarray(u2), r1, jp, jx, p.re_n, p.n0_n)
-        near = _near_wall(kind, jp, jx)
-        div = np.where(near, div0, div)
-    else:
-        div = vector_divergence(np.ascontiguousarray(u2), r1, jp, jx, p.re_n, p.n0_n)
-    src = ppe_source(div, nd, p.n0_n, dt, p.gamma if gamma is None else gamma, p.div_weight)
-    idx, a_ptr, a_idx, a_val, b = assemble_ppe(r1, kind, surf, p_dir, src, ip, ix, p.re_lap,
-                                               p.n0_lap, p.lam_lap, p.rho,
-                                               p.compressibility, dt, ws.order)
-    x0 = gather_unknowns(state.pressure, idx, b.shape[0])
-    x, _, _ = solve_ppe(a_ptr, a_idx, a_val, b, x0, idx, p, ws)      # p: "milu"
-    pres = scatter_pressure(x, idx, kind, p_dir, p.clamp_negative_pressure)
-    gp = pressure_gradient_corrected(pres, r1, kind, jp, jx, p.re_n, p.n0_n, p.det_min)
-    u3 = np.ascontiguousarray(u2 - (dt / p.rho) * gp)
-    r2 = np.ascontiguousarray(r1 - (dt * dt / p.rho) * gp)
-    code, bad = check_flow_state(r2, u3, pres, kind, nd, p.n0_n, p.n_max_ratio, dom,
-                                 p.u_max_guard)
-    raise_if_bad(code, bad, ws.step, r2, u3, pres, kind, nd, state)
-    state.pos, state.vel, state.pressure = r2, u3, pres
-    ws.number_density = nd
-    ws.surface = surf
-    ws.step += 1
-
-
 class Cavity:
     def __init__(self, case: CavityCase, n: int, wall_velocity="mirror", viscous="lsq",
                  col_dist_factor=COL_DIST_FACTOR, divergence="interior", heat="local",
@@ -420,7 +326,8 @@ class Cavity:
                                  domain=(-0.2 * L, 1.2 * L, -0.2 * L, 1.2 * L),
                                  clamp_negative_pressure=False,
                                  col_dist_factor=col_dist_factor,
-                                 ppe_preconditioner="milu")
+                                 ppe_preconditioner="milu", free_surface=False,
+                                 divergence=divergence, gamma_scaling=gamma_scaling)
         self.ws = FlowWorkspace(self.params)
         x = self.state.pos[:, 0]
         T = case.T_h - case.dT * np.clip(x / L, 0.0, 1.0)      # conduction profile
@@ -430,9 +337,7 @@ class Cavity:
         self.B = np.where(self.side != 0, -1.0, 1.0)
         self.fluid_flag = (self.state.kind == FLUID).astype(np.int8)
         self.thermal_dt_fraction = 0.125    # Δt = this × λ/α (explicit conduction bound: 0.25)
-        self.divergence = divergence        # PPE source divergence (cavity_flow_step)
         self.heat = heat                    # conduction: "local" (local n0 λ) or "mps" (Eq. 3)
-        self.gamma_scaling = gamma_scaling  # PPE density-term weight (density_gamma)
         self.update_walls()
         self.t = 0.0
         self.steps = 0
@@ -517,7 +422,8 @@ class Cavity:
                            extra_accel=acc), dt_th)
         if self.viscous == "lsq":
             dt = min(dt, LSQ_VISC_NUMBER * self.l0 ** 2 / c.nu)
-            cavity_flow_step(st, p, dt, self.ws, acc, self.divergence, self.density_gamma(dt))
+            # ν∇²u is in acc (least-squares, mirror walls); the step's own viscous stage off
+            flow_step(st, p, dt, self.ws, nu=0.0, extra_accel=acc)
         else:
             flow_step(st, p, dt, self.ws, nu=nu_flow, extra_accel=acc)
         self.ws.update_neighbors(st.pos)
@@ -527,26 +433,6 @@ class Cavity:
         self.t += dt
         self.steps += 1
         return dt
-
-    def density_gamma(self, dt):
-        """Weight γ of the number-density term of the PPE source for a step of ``dt`` [s].
-
-        ``gamma_scaling="courant"`` (default): γ = γ0 min(1, u_max Δt / (C l0)), C the flow
-        Courant number (0.2), γ0 = params.gamma (0.01, Tanaka & Masunaga 2010). The term
-        γ (n* − n0)/(n0 Δt²) relaxes a density error in a fixed NUMBER of steps, i.e. it
-        kicks the particles with velocities ∝ γ ε l0/Δt (ε the density error); γ0 is
-        meant for Courant-limited steps, Δt ≈ C l0/U, whereas the cavity's step is the
-        conduction limit Δt ∝ l0², so with a fixed γ those kicks grow as 1/l0 relative to
-        the flow and their dissipation took velocity off the circulation (measured, 31²
-        Ra 1e3: Δt/4 with γ0 u_max −0.1 → −1.3 %, with γ0/4 +0.6 %). Scaled, the density
-        relaxes over a fixed advective time C l0/u_max. ``"none"``: γ0 every step."""
-        g0 = self.params.gamma
-        if self.gamma_scaling == "none":
-            return g0
-        st = self.state
-        fl = st.kind == FLUID
-        umax = float(np.sqrt((st.vel[fl] ** 2).sum(axis=1).max())) if fl.any() else 0.0
-        return g0 * min(1.0, umax * dt / (self.params.courant * self.l0))
 
     def second_moment(self):
         """S_i [m²] for the conduction pairs: local (``heat="local"``) or n0 λ (Eq. 3)."""
@@ -609,7 +495,6 @@ def simulate(Ra, n=51, tau_end=0.4, avg_fraction=0.5, sample_every=10, progress=
     cav = Cavity(case, n, wall_velocity=wall_velocity, viscous=viscous,
                  col_dist_factor=col_dist_factor, divergence=divergence, heat=heat)
     t_end = tau_end * case.L ** 2 / case.alpha
-    t_avg = (1.0 - avg_fraction) * t_end
     hist = []
     prof = []
     w0 = time.perf_counter()
