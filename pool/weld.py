@@ -121,9 +121,20 @@ PPE changes no force on the liquid; it makes the PPE the size of the pool, not t
 
 Time step (adaptive): Δt = min(numerics.dt_max, Courant/acceleration limit
 (:func:`pool.timestep.stable_dt` with the surface and arc accelerations), the capillary limit
-sqrt(ρ l0³/(2π σ_max)) (:func:`pool.surface_tension.capillary_time_step`), safety × the
-explicit conduction limit of the initial lattice); each step is shortened so that metric
-times are hit exactly.
+C sqrt(ρ l0³/(2π σ_max)) (:func:`pool.surface_tension.capillary_time_step`, C = flow.courant
+= 0.2), safety × the explicit conduction limit of the initial lattice); each step is
+shortened so that metric times are hit exactly. The capillary limit is Brackbill, Kothe &
+Zemach's (1992) Δt < Δx/c with c = sqrt(2πσ/(ρ Δx)) the speed of the grid-scale capillary
+wave, i.e. a Courant condition with Courant number 1; it is taken with the flow's Courant
+number 0.2 (σ_max over T_m…6000 K: 8.9e-6 s for the Table 5 neg law at r0 = 0.15 mm,
+5.2e-6 s for pos). Measured on the Table 5 plate (Gaussian arc, neg, all loads, 0.3 s):
+with the bound at Courant 1 the step was the conduction limit 2.4e-5 s (0.54 of it) and the
+surface sprayed — particles detached, the surface-tension-only pool erupted at t = 0.247 s
+(max speed 0.004 → 0.70 m/s within 1 ms) and the peak temperature reached 3.9 kK as frozen
+spatter kept absorbing; the same at 1e-5 s (19 particles more than r0 above the plate).
+At Δt = 7e-6 / 5e-6 / 3.5e-6 s: no detached particle, fusion depth 0.90 / 0.90 / 0.90 mm,
+width 6.33 / 6.36 / 6.24 mm, peak temperature 2823 / 2819 / 2817 K, mean outward surface
+velocity +116 / +47 / +50 mm/s: converged in Δt to ~2 % in the pool shape.
 
 Energy: in = arc input, out = radiation + convection, stored = Σ (h − h0) V; conduction is
 pairwise antisymmetric and h moves with its particle, so the balance closes to round-off
@@ -413,9 +424,11 @@ class WeldModel:
             raise ValueError(f"surface_forces: σ(T_m) = {self.sigma0} N m-1 is not positive")
         self.C0 = float(potential_coefficient(self.sigma0, self.re_st, l0))
         self.C_wall = wall_coefficient(sfc.contact_angle_deg, self.C0)
-        # capillary limit with the largest σ the law gives between T_m and 6000 K
+        # capillary limit with the largest σ the law gives between T_m and 6000 K, as a
+        # Courant condition on the grid-scale capillary wave (module docstring, "Time step")
         sig = self.law.sigma(np.linspace(T_m, 6000.0, 100))
-        self.dt_capillary = capillary_time_step(self.rho, l0, float(np.max(np.abs(sig))))
+        self.dt_capillary = fl.courant * capillary_time_step(self.rho, l0,
+                                                             float(np.max(np.abs(sig))))
         # arc loads
         self.arc = arc_load
         af = case.arc_forces
