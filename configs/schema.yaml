@@ -14,8 +14,8 @@ properties:
   numba_threads:
     type: integer
     minimum: 1
-    default: 2
-    description: NUMBA_NUM_THREADS given to the pool stage (capped by the rule's threads)
+    default: 1
+    description: "NUMBA_NUM_THREADS given to the pool stage (capped by the rule's threads); 1: the pool's kernels are serial (one particle set per core), so with --cores 2 two pool runs go side by side"
   arc_cases:
     type: object
     minProperties: 1
