@@ -55,13 +55,12 @@ tracing ejected particles on the 41 × 15 / 121 × 41 plates; see the issue-7 re
   0.3 s; with 5 none detach and the rim is 0.38 mm (1.3 r0). A molten particle outside the
   body is held like the solid it touches: it stays liquid thermally, receives the arc heat
   and rejoins the flow when the pool reaches it. Eq. 20 is not a conservative force; on
-  clusters of a few molten particles it also pumps growing oscillations. Cost of the rule,
-  measured (Table 5 plate, Gaussian arc, neg, 0.3 s): on the moving pool 14 of the 15
-  outermost liquid particles have fewer than 5 liquid neighbours and are held, a no-slip lid
-  that makes the surface speed insensitive to the Marangoni force. Admitting the liquid next
-  to the core as well frees the surface but detaches 4 of 55 liquid particles on the reduced
-  41 × 15 plate (README, Status), so the rule stays until the surface model survives
-  particle-scale events.
+  clusters of a few molten particles it also pumps growing oscillations. Measured on the
+  Table 5 plate (Gaussian arc, neg, 0.3 s): with the capillary step bound at Courant 1
+  (below, "Time step") the surface was disordered and 14 of its 15 outermost liquid
+  particles had fewer than 5 liquid neighbours, so they were held — a no-slip lid that made
+  the surface speed insensitive to a 10 times larger Marangoni force; at Courant 0.2 the
+  surface stays ordered and 27 of 31 outermost liquid particles are in the body.
 * Arc pressure as the normal surface traction p_arc/(ρ l0) on the loaded outermost particles
   with Dirichlet 0 (``arc_forces.pressure_particles = "traction"``, default): the
   Dirichlet forms of §2.4 lift the liquid through the minimum-pressure gradient
