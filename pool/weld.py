@@ -92,24 +92,21 @@ tracing ejected particles on the 41 × 15 / 121 × 41 plates; see the issue-7 re
   R ≳ 2 mm) digs a crater 1.2 mm deep into the pool within 0.3 s; with 1.656 the surface
   stays within about one spacing of the plate's.
 
-Measured with these choices (default workflow from a fresh clone, 2026-12-12, Table 5 plate
-121 × 41, r0 = 0.15 mm, 1.0 s, fusion zone at the end; conduction-only pool in brackets):
-FEM arc — neg depth 2.75 mm, width 9.74 mm, depth/width 0.282, mean outward surface velocity
-+22 mm/s; pos 2.85 mm, 8.55 mm, 0.333, −16 mm/s [3.10 mm, 9.15 mm, 0.339]. Gaussian arc —
-neg 2.40 mm, 8.58 mm, 0.279, +29 mm/s; pos 2.41 mm, 7.67 mm, 0.315, −7 mm/s [2.59 mm,
-8.00 mm, 0.324]. So the surface flow follows the sign of dσ/dT and the negative case is
-12–14 % wider with the lower depth/width for both arc inputs, but the depths differ by
-only 0.6–3.5 %, and both flow pools are shallower than the conduction-only pool (the
-paper's positive case is deeper). Energy balance closed to 1e-14; the arc input equals the
-conduction run's to 1e-4 and radiation is 1.0–1.7 times it (hotter surface). No liquid
-leaves the pool's edge; the surface bulges by up to ~0.5 mm, and 16–22 surface particles
-were momentarily isolated and frozen as spatter. Peak temperatures of 5200–7000 K (no
-evaporation in the model; the conduction-only pools reach 4200–5000 K) are above iron's
-boiling point. Resolution (neg, Gaussian arc, 1.0 s, benchmarks/weld_pool.py): r0 = 0.1 mm
-(181 × 61) vs 0.15 mm gives fusion depth 2.40 vs 2.40 mm and width 8.41 vs 8.42 mm, arc input
-equal to 3e-6 (6.6 % apart with a fixed l0 per receiver). Before these choices (liquid body of 3
-neighbours, Dirichlet arc pressure, δ_s = 0.4) the 41 × 15 plate detached 4 particles and
-piled liquid 0.95 mm above the plate within 0.3 s, and the Table 5 plate 19 by 0.4 s.
+Measured with these choices (default workflow from a fresh clone, 2026-12-12, session 3,
+capillary bound at Courant 0.2; Table 5 plate 121 × 41, r0 = 0.15 mm, 1.0 s, fusion zone at
+the end; conduction-only pool in brackets): FEM arc — neg depth 2.75 mm, width 10.35 mm,
+depth/width 0.266, mean outward surface velocity +29 mm/s; pos 2.86 mm, 8.55 mm, 0.335,
+−22 mm/s [3.10 mm, 9.15 mm, 0.339]. Gaussian arc — neg 2.40 mm, 9.02 mm, 0.266, +33 mm/s;
+pos 2.48 mm, 7.78 mm, 0.319, +1 mm/s [2.59 mm, 8.00 mm, 0.324]. The negative case is 16–21 %
+wider and 3–4 % shallower than the positive one for both arcs, but both flow pools are
+shallower than the conduction-only pool (the paper's positive case is deeper). Energy balance
+closed to 3e-14. 13 (neg) and 21–22 (pos) surface particles were isolated and frozen as
+spatter by 1.0 s; peak temperatures 4300–7100 K (no evaporation in the model). Earlier
+(session 2, capillary bound at Courant 1, dt = 2.4e-5 s): FEM neg 2.75 / 9.74 mm, pos 2.85 /
+8.55 mm; Gaussian neg 2.40 / 8.58 mm, pos 2.41 / 7.67 mm, peak 5200–7000 K. Before the
+earlier choices (liquid body of 3 neighbours, Dirichlet arc pressure, δ_s = 0.4) the 41 × 15
+plate detached 4 particles and piled liquid 0.95 mm above the plate within 0.3 s, and the
+Table 5 plate 19 by 0.4 s.
 
 The flow step runs on a *band*: the FLUID particles plus two shells of SOLID neighbours
 (within the flow neighbour radius 3.6 l0 of a fluid particle, and of those): the first shell
