@@ -132,6 +132,17 @@ At Δt = 7e-6 / 5e-6 / 3.5e-6 s: no detached particle, fusion depth 0.90 / 0.90 
 width 6.33 / 6.36 / 6.24 mm, peak temperature 2823 / 2819 / 2817 K, mean outward surface
 velocity +116 / +47 / +50 mm/s: converged in Δt to ~2 % in the pool shape.
 
+The energy step (Eqs. 8–15) runs over the time of the flow steps since the last one,
+dt_heat ≤ safety × the conduction limit: at every metric/snapshot/checkpoint time and
+whenever one more flow step of the last size would pass that limit (the flow step is also
+shortened so that it cannot); between energy steps the enthalpy moves with its particles
+(Lagrangian advection) and only the surface geometry of the forces is rebuilt. With the
+capillary bound 2.7–4.6 times below the conduction limit this saves the conduction pairs,
+Eq. 12 areas and arc input of most steps (0.3 s of the Table 5 neg case: 55 s instead of
+~100 s on one core; fusion depth 0.90 mm, width 6.19 mm against 6.33 / 6.36 / 6.24 mm with
+an energy step every flow step). Before the first particle melts the capillary bound does
+not apply.
+
 Energy: in = arc input, out = radiation + convection, stored = Σ (h − h0) V; conduction is
 pairwise antisymmetric and h moves with its particle, so the balance closes to round-off
 (kinetic energy and viscous heating, ~1e-9 of the heat input, are not in the balance).
@@ -498,31 +509,38 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
     pos_initial = parts.pos.copy()
 
     # ---- geometry at the current positions (neighbours, Eq. 12 areas, arc receivers, surface)
-    def geometry(pos, kind):
+    def geometry(pos, kind, thermal=True, prev=None):
+        """Neighbours, arc receivers and the surface geometry of the forces; with ``thermal``
+        also the conduction pairs, Eq. 12 areas and the arc heat input of the energy step
+        (otherwise those entries are carried over from ``prev``: the energy step runs only
+        on a thermal geometry, module docstring "Time step")."""
         full = ws["full"]
         full.update_neighbors(pos)
         ip, ix = full.indptr, full.indices
-        pi, pj, pw = conduction_pairs(pos, ip, ix, model.re_lap)
-        nd = number_density_serial(pos, ip, ix, model.re_n)
-        S = surface_area(nd, model.n0_n, l0, float(case.surface.n_sides)) * model.area_scale
-        S = np.where(active != 0, S, 0.0)
         # spatter has left the arc's reach and does not shade the surface under it
         on_plate = np.where(spatter != 0, 0, active).astype(np.int8)
         receives = top_surface_particles(pos, on_plate, ip, ix, l0)
-        flux = np.zeros(n)
-        idx = np.nonzero(receives)[0]
-        if idx.size:
-            q = np.asarray(qfun(pos[idx, 0].copy()), dtype=np.float64)
-            if q.shape != idx.shape or not np.all(np.isfinite(q)):
-                raise ValueError("heat_flux must return finite values, one per surface particle")
-            flux[idx] = q
-        width = projected_surface_width(pos, receives, l0)
-        # arc power of each receiver over its projected width (∫ flux dx conserved); Eq. 12
-        # areas kept on the lattice, projected widths on the moved surface (exposed_area)
-        q_arc = arc_heat_input(flux * (width / l0), receives, l0)
-        moved = np.any(pos != pos_initial, axis=1).astype(np.int8)
-        S = exposed_area(S, moved, receives, width)
-        S[spatter != 0] = 0.0                     # frozen spatter: out of the balance's area
+        if thermal:
+            pi, pj, pw = conduction_pairs(pos, ip, ix, model.re_lap)
+            nd = number_density_serial(pos, ip, ix, model.re_n)
+            S = surface_area(nd, model.n0_n, l0, float(case.surface.n_sides)) * model.area_scale
+            S = np.where(active != 0, S, 0.0)
+            flux = np.zeros(n)
+            idx = np.nonzero(receives)[0]
+            if idx.size:
+                q = np.asarray(qfun(pos[idx, 0].copy()), dtype=np.float64)
+                if q.shape != idx.shape or not np.all(np.isfinite(q)):
+                    raise ValueError("heat_flux must return finite values, one per surface particle")
+                flux[idx] = q
+            width = projected_surface_width(pos, receives, l0)
+            # arc power of each receiver over its projected width (∫ flux dx conserved); Eq. 12
+            # areas kept on the lattice, projected widths on the moved surface (exposed_area)
+            q_arc = arc_heat_input(flux * (width / l0), receives, l0)
+            moved = np.any(pos != pos_initial, axis=1).astype(np.int8)
+            S = exposed_area(S, moved, receives, width)
+            S[spatter != 0] = 0.0                     # frozen spatter: out of the balance's area
+        else:
+            pi, pj, pw, S, flux, q_arc = (prev[k] for k in ("pi", "pj", "pw", "S", "flux", "q_arc"))
         # the surface line runs over liquid *and* solid surface particles (one substance):
         # θ of Eq. 20 at a liquid particle next to the solid surface is taken against the
         # solid surface particle beside it, which anchors the pool's edge to the plate
@@ -621,6 +639,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
     t = 0.0
     step = 0
     dt_sum = 0.0
+    dt_heat = 0.0                  # flow-step time since the last energy step [s]
     wall_before = 0.0
     snap_keys = SNAPSHOT_NAMES + FLOW_SNAPSHOTS
     met_keys = METRIC_NAMES + FLOW_METRICS
@@ -733,7 +752,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         while t < end - tol:
             T = temperature(h)
             if update_phase():
-                g = geometry(parts.pos, parts.kind)  # masks depend on the kind
+                g = geometry(parts.pos, parts.kind, thermal=False, prev=g)  # masks: kind
             kind = parts.kind.copy()
             a = accelerations(parts.pos, parts.vel, kind, T, g)
             p_x = model.arc_pressure(parts.pos[:, 0])
@@ -744,11 +763,15 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 a = a + arc_pressure_traction_acceleration(p_x, g["normal"], g["mask"], rho, l0)
             else:
                 p_dir = arc_side_pressure(parts.pos, material, p_x, -0.5 * case.plate.thickness)
-            dt = min(case.numerics.dt_max, dt_thermal, model.dt_capillary,
+            # the capillary bound applies once there is liquid; the energy step's accumulated
+            # time dt_heat stays within the conduction limit
+            dt_cap = model.dt_capillary if np.any(kind == FLUID) else math.inf
+            dt = min(case.numerics.dt_max, dt_thermal - dt_heat, dt_cap,
                      stable_dt(parts.vel, kind, l0, case.numerics.dt_max, fl.courant,
                                gravity=model.params.gravity, extra_accel=a))
             t_stop = min(t_met, t_snap, t_ck, end)
-            if t + dt >= t_stop - 1e-9 * dt:
+            at_stop = t + dt >= t_stop - 1e-9 * dt
+            if at_stop:
                 dt = t_stop - t
             elif t + 1.5 * dt > t_stop:             # avoid a sliver step before the stop
                 dt = 0.5 * (t_stop - t)
@@ -762,18 +785,26 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 break
             if info is not None:
                 ppe_iters += info.ppe_iterations
-            g = geometry(parts.pos, kind)
-            pa, pr, pc = energy_step(h, active, g["pi"], g["pj"], g["pw"], g["S"], g["q_arc"],
-                                     matv, kT_s, kv_s, kT_l, kv_l, model.par, dt, max_liquid, peak_T)
-            bad = np.nonzero(~np.isfinite(h))[0]
-            if bad.size:
-                status = (f"diverged: enthalpy of particle {bad[0]} is not finite at step {step + 1} "
-                          f"(t = {t + dt:.6g} s)")
-                break
-            e_in += pa * dt
-            e_rad += pr * dt
-            e_conv += pc * dt
-            t = t_stop if t + dt >= t_stop - 1e-9 * dt else t + dt
+            dt_heat += dt
+            # energy step (Eqs. 8–15) over the flow steps since the last one, at a stop time
+            # or when one more step of this size would pass the conduction limit
+            if at_stop or dt_heat + dt > dt_thermal:
+                g = geometry(parts.pos, kind)
+                pa, pr, pc = energy_step(h, active, g["pi"], g["pj"], g["pw"], g["S"], g["q_arc"],
+                                         matv, kT_s, kv_s, kT_l, kv_l, model.par, dt_heat,
+                                         max_liquid, peak_T)
+                bad = np.nonzero(~np.isfinite(h))[0]
+                if bad.size:
+                    status = (f"diverged: enthalpy of particle {bad[0]} is not finite at step "
+                              f"{step + 1} (t = {t + dt:.6g} s)")
+                    break
+                e_in += pa * dt_heat
+                e_rad += pr * dt_heat
+                e_conv += pc * dt_heat
+                dt_heat = 0.0
+            else:
+                g = geometry(parts.pos, kind, thermal=False, prev=g)
+            t = t_stop if at_stop else t + dt
             step += 1
             steps_this_run += 1
             dt_sum += dt
@@ -781,7 +812,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
             bar.update(dt)
             if t >= t_met - tol:
                 if update_phase():
-                    g = geometry(parts.pos, parts.kind)
+                    g = geometry(parts.pos, parts.kind, thermal=False, prev=g)
                 record_metrics()
                 t_met = next_time(out.metrics_interval, t)
             if t >= t_snap - tol or t >= end - tol:

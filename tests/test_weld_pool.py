@@ -172,11 +172,12 @@ def test_reduced_coupled_case_gives_the_papers_trend():
     dσ/dT < 0 pulls the surface liquid to the cold pool edge: outward surface flow and a
     wider, shallower pool than dσ/dT > 0. The liquid stays in the pool: (almost) no particle
     detaches and no particle stands more than 3 r0 above the plate.
-    Measured (session 3, capillary step bound at Courant 0.2, pool.weld "Time step"): mean
-    outward surface velocity +13.6 / +4.8 mm/s, fusion width 6.85 / 5.85 mm, depth 1.20 /
-    1.50 mm, depth/width 0.175 / 0.257, highest particle 1.1 / 1.9 r0 above the plate, no
-    detached particle (neg / pos), 15,240 / 27,240 steps. (Before, at Courant 1: +34.5 /
-    −1.8 mm/s, 7.4 / 5.8 mm, 0.16 / 0.21.)"""
+    Measured (session 3, capillary step bound at Courant 0.2 and the energy step over the
+    flow steps since the last, pool.weld "Time step"): mean outward surface velocity +14.4 /
+    −9.1 mm/s, fusion width 6.82 / 5.86 mm, depth 1.20 / 1.35 mm, depth/width 0.176 / 0.230,
+    highest particle 1.1 / 1.7 r0 above the plate, 0 / 1 detached particle (neg / pos),
+    14,097 / 24,202 steps. (Before, at Courant 1: +34.5 / −1.8 mm/s, 7.4 / 5.8 mm, 0.16 /
+    0.21.)"""
     nx, ny, r0 = 41, 15, 3.0e-4
     ld = gauss_load((-0.5 * nx * r0, 0.5 * nx * r0))
     out = {}
