@@ -3,13 +3,13 @@
 # (paper Table 5 law as printed), both arc inputs (FEM and Gaussian 200 A). The paper's trend
 # is negative dsigma/dT -> outward surface flow, wider and shallower pool; positive -> inward,
 # narrower and deeper. Measured 2026-12-12 from a fresh clone (session 3: capillary time-step
-# bound at the flow Courant number 0.2, pool.weld "Time step"; pools and plots 95 s on 2 cores
-# with the arc files already built — the FEM arc takes about 41 s; fusion depth / width /
-# depth-width / mean outward surface velocity over the second half):
-#   fem200   neg 1.83 / 8.70 mm / 0.211 / +31 mm/s    pos 2.20 / 7.77 mm / 0.283 / -21 mm/s
-#   gauss200 neg 1.50 / 8.11 mm / 0.185 / +48 mm/s    pos 1.80 / 6.60 mm / 0.273 / -1.6 mm/s
-# i.e. the paper's trend in shape (deeper, narrower pos pool) for both arcs; the surface flow
-# is outward for neg with both arcs and inward for pos clearly only with the FEM arc.
+# bound at the flow Courant number 0.2 and the energy step over the flow steps, pool.weld
+# "Time step"; pools and plots 57 s on 2 cores with the arc files already built — the FEM arc
+# takes about 41 s; fusion depth / width / depth-width / mean outward surface velocity over
+# the second half):
+#   fem200   neg 1.80 / 9.60 mm / 0.188 / +46 mm/s    pos 2.10 / 7.80 mm / 0.269 / -15 mm/s
+#   gauss200 neg 1.50 / 8.12 mm / 0.185 / +47 mm/s    pos 1.87 / 6.60 mm / 0.283 / -25 mm/s
+# i.e. the paper's trend in flow direction and shape for both arcs.
 arc_cases:
   fem200:
     model: fem               # axisymmetric LTE argon arc on scikit-fem (arc/fem)

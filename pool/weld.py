@@ -93,15 +93,16 @@ tracing ejected particles on the 41 × 15 / 121 × 41 plates; see the issue-7 re
   stays within about one spacing of the plate's.
 
 Measured with these choices (default workflow from a fresh clone, 2026-12-12, session 3,
-capillary bound at Courant 0.2; Table 5 plate 121 × 41, r0 = 0.15 mm, 1.0 s, fusion zone at
-the end; conduction-only pool in brackets): FEM arc — neg depth 2.75 mm, width 10.35 mm,
-depth/width 0.266, mean outward surface velocity +29 mm/s; pos 2.86 mm, 8.55 mm, 0.335,
-−22 mm/s [3.10 mm, 9.15 mm, 0.339]. Gaussian arc — neg 2.40 mm, 9.02 mm, 0.266, +33 mm/s;
-pos 2.48 mm, 7.78 mm, 0.319, +1 mm/s [2.59 mm, 8.00 mm, 0.324]. The negative case is 16–21 %
-wider and 3–4 % shallower than the positive one for both arcs, but both flow pools are
-shallower than the conduction-only pool (the paper's positive case is deeper). Energy balance
-closed to 3e-14. 13 (neg) and 21–22 (pos) surface particles were isolated and frozen as
-spatter by 1.0 s; peak temperatures 4300–7100 K (no evaporation in the model). Earlier
+capillary bound at Courant 0.2, energy step over the flow steps; Table 5 plate 121 × 41,
+r0 = 0.15 mm, 1.0 s, fusion zone at the end; conduction-only pool in brackets; surface velocity
+the mean over the second half): FEM arc — neg depth 2.83 mm, width 10.10 mm, depth/width
+0.280, +19 mm/s; pos 2.92 mm, 8.55 mm, 0.342, −10 mm/s [3.10 mm, 9.15 mm, 0.339]. Gaussian
+arc — neg 2.40 mm, 9.19 mm, 0.261, +35 mm/s; pos 2.55 mm, 7.82 mm, 0.326, −11 mm/s [2.59 mm,
+8.00 mm, 0.324]. Outward flow for neg, inward for pos, and the negative pool 18 % wider and
+3–6 % shallower than the positive one for both arcs; but the positive pools are 2–6 %
+shallower than the conduction-only pool (the paper's positive case is deeper). Energy
+balance closed to 4e-15. 11–19 surface particles were isolated and frozen as spatter by
+1.0 s; peak temperatures 4400–7200 K (no evaporation in the model). Earlier
 (session 2, capillary bound at Courant 1, dt = 2.4e-5 s): FEM neg 2.75 / 9.74 mm, pos 2.85 /
 8.55 mm; Gaussian neg 2.40 / 8.58 mm, pos 2.41 / 7.67 mm, peak 5200–7000 K. Before the
 earlier choices (liquid body of 3 neighbours, Dirichlet arc pressure, δ_s = 0.4) the 41 × 15
