@@ -158,7 +158,7 @@ class FlowParams:
     u_max the largest FLUID speed at the start of the step — the density term relaxes a
     density error over a fixed advective time instead of a fixed number of steps, which
     matters where Δt is not Courant-limited (the cavity's conduction-limited step made the
-    fixed-γ kicks grow as 1/l0; pool.validation.cavity_3_3.Cavity.density_gamma).
+    fixed-γ kicks grow as 1/l0; pool.validation.cavity_3_3 module docstring).
     """
 
     l0: float

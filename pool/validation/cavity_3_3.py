@@ -306,10 +306,6 @@ class Cavity:
         self.state, self.mirror, self.side, self.vsign = build_cavity(n, L)
         if wall_velocity not in ("mirror", "zero"):
             raise ValueError(f"wall_velocity must be 'mirror' or 'zero', got {wall_velocity!r}")
-        if divergence not in ("interior", "corrected", "plain"):
-            raise ValueError(f"divergence must be 'interior', 'corrected' or 'plain', got {divergence!r}")
-        if gamma_scaling not in ("courant", "none"):
-            raise ValueError(f"gamma_scaling must be 'courant' or 'none', got {gamma_scaling!r}")
         if heat not in ("local", "mps"):
             raise ValueError(f"heat must be 'local' or 'mps', got {heat!r}")
         if viscous not in ("lsq", "mps"):
@@ -414,7 +410,7 @@ class Cavity:
         nu_flow = c.nu
         if self.viscous == "lsq":
             acc = acc + self.viscous_lsq()
-            nu_flow = 0.0            # the flow step's own (Eq. 3) viscous stage then adds 0
+            nu_flow = 0.0   # ν∇²u (least squares, mirror walls) is in acc: flow step's own off
         elif self.wall_velocity == "mirror":
             acc = acc + self.wall_slip_correction()
         dt_th = self.thermal_dt_fraction * p.lam_lap / c.alpha   # 0.125: half the bound λ/(2 d α)
@@ -422,10 +418,7 @@ class Cavity:
                            extra_accel=acc), dt_th)
         if self.viscous == "lsq":
             dt = min(dt, LSQ_VISC_NUMBER * self.l0 ** 2 / c.nu)
-            # ν∇²u is in acc (least-squares, mirror walls); the step's own viscous stage off
-            flow_step(st, p, dt, self.ws, nu=0.0, extra_accel=acc)
-        else:
-            flow_step(st, p, dt, self.ws, nu=nu_flow, extra_accel=acc)
+        flow_step(st, p, dt, self.ws, nu=nu_flow, extra_accel=acc)
         self.ws.update_neighbors(st.pos)
         self.update_walls()
         lap = self.conduction()
