@@ -303,22 +303,12 @@ def projected_surface_width(pos, receives, l0):
     in x), and (b) the exposed area of moved top-surface particles in the heat losses of
     Eqs. 11 and 13 (see :func:`exposed_area`). Others get 0.
     """
-    n = pos.shape[0]
-    w = np.zeros(n)
-    m = 0
-    for i in range(n):
-        if receives[i] != 0:
-            m += 1
+    w = np.zeros(pos.shape[0])
+    idx = np.nonzero(receives)[0]
+    m = idx.shape[0]
     if m == 0:
         return w
-    idx = np.empty(m, dtype=np.int64)
-    xs = np.empty(m)
-    k = 0
-    for i in range(n):
-        if receives[i] != 0:
-            idx[k] = i
-            xs[k] = pos[i, 0]
-            k += 1
+    xs = pos[idx, 0]
     order = np.argsort(xs)
     for a in range(m):
         i = idx[order[a]]
@@ -509,39 +499,15 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
     spatter = np.zeros(n, dtype=np.int8)      # detached liquid, stopped and frozen
     pos_initial = parts.pos.copy()
 
-    # ---- geometry at the current positions (neighbours, Eq. 12 areas, arc receivers, surface)
-    def geometry(pos, kind, thermal=True, prev=None):
-        """Neighbours, arc receivers and the surface geometry of the forces; with ``thermal``
-        also the conduction pairs, Eq. 12 areas and the arc heat input of the energy step
-        (otherwise those entries are carried over from ``prev``: the energy step runs only
-        on a thermal geometry, module docstring "Time step")."""
+    # ---- geometry at the current positions
+    def geometry(pos, kind):
+        """Neighbours, arc receivers and the surface geometry of the forces (every flow step)."""
         full = ws["full"]
         full.update_neighbors(pos)
         ip, ix = full.indptr, full.indices
         # spatter has left the arc's reach and does not shade the surface under it
         on_plate = np.where(spatter != 0, 0, active).astype(np.int8)
         receives = top_surface_particles(pos, on_plate, ip, ix, l0)
-        if thermal:
-            pi, pj, pw = conduction_pairs(pos, ip, ix, model.re_lap)
-            nd = number_density_serial(pos, ip, ix, model.re_n)
-            S = surface_area(nd, model.n0_n, l0, float(case.surface.n_sides)) * model.area_scale
-            S = np.where(active != 0, S, 0.0)
-            flux = np.zeros(n)
-            idx = np.nonzero(receives)[0]
-            if idx.size:
-                q = np.asarray(qfun(pos[idx, 0].copy()), dtype=np.float64)
-                if q.shape != idx.shape or not np.all(np.isfinite(q)):
-                    raise ValueError("heat_flux must return finite values, one per surface particle")
-                flux[idx] = q
-            width = projected_surface_width(pos, receives, l0)
-            # arc power of each receiver over its projected width (∫ flux dx conserved); Eq. 12
-            # areas kept on the lattice, projected widths on the moved surface (exposed_area)
-            q_arc = arc_heat_input(flux * (width / l0), receives, l0)
-            moved = np.any(pos != pos_initial, axis=1).astype(np.int8)
-            S = exposed_area(S, moved, receives, width)
-            S[spatter != 0] = 0.0                     # frozen spatter: out of the balance's area
-        else:
-            pi, pj, pw, S, flux, q_arc = (prev[k] for k in ("pi", "pj", "pw", "S", "flux", "q_arc"))
         # the surface line runs over liquid *and* solid surface particles (one substance):
         # θ of Eq. 20 at a liquid particle next to the solid surface is taken against the
         # solid surface particle beside it, which anchors the pool's edge to the plate
@@ -556,8 +522,32 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         # docstring, "Liquid body")
         outer = (outer_all * body).astype(np.int8)
         mask = arc_loaded_particles(outer, receives, body)
-        return dict(ip=ip, ix=ix, pi=pi, pj=pj, pw=pw, S=S, receives=receives, flux=flux,
-                    q_arc=q_arc, normal=normal, outer=outer, cos_t=cos_t, mask=mask, body=body)
+        return dict(ip=ip, ix=ix, receives=receives, normal=normal, outer=outer, cos_t=cos_t,
+                    mask=mask, body=body)
+
+    def heat_geometry(pos, g):
+        """Conduction pairs, Eq. 12 areas and the arc heat input of the energy step at the
+        positions of the surface geometry ``g`` (module docstring "Time step")."""
+        ip, ix, receives = g["ip"], g["ix"], g["receives"]
+        pi, pj, pw = conduction_pairs(pos, ip, ix, model.re_lap)
+        nd = number_density_serial(pos, ip, ix, model.re_n)
+        S = surface_area(nd, model.n0_n, l0, float(case.surface.n_sides)) * model.area_scale
+        S = np.where(active != 0, S, 0.0)
+        flux = np.zeros(n)
+        idx = np.nonzero(receives)[0]
+        if idx.size:
+            q = np.asarray(qfun(pos[idx, 0].copy()), dtype=np.float64)
+            if q.shape != idx.shape or not np.all(np.isfinite(q)):
+                raise ValueError("heat_flux must return finite values, one per surface particle")
+            flux[idx] = q
+        width = projected_surface_width(pos, receives, l0)
+        # arc power of each receiver over its projected width (∫ flux dx conserved); Eq. 12
+        # areas kept on the lattice, projected widths on the moved surface (exposed_area)
+        q_arc = arc_heat_input(flux * (width / l0), receives, l0)
+        moved = np.any(pos != pos_initial, axis=1).astype(np.int8)
+        S = exposed_area(S, moved, receives, width)
+        S[spatter != 0] = 0.0                     # frozen spatter: out of the balance's area
+        return dict(pi=pi, pj=pj, pw=pw, S=S, flux=flux, q_arc=q_arc)
 
     def temperature(h):
         return temperature_from_enthalpy(h, h_s, h_l, T_m, matv[3], matv[4], matv[5])
@@ -651,14 +641,15 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
     kind = phase_kind(h, material, h_s, h_l, parts.kind, spatter)
     parts.kind[:] = kind
     g = geometry(parts.pos, kind)
+    gh = heat_geometry(parts.pos, g)
     k_max = np.full(n, model.mat.k_max)
-    dt_cond = float(stable_time_step(k_max, model.mat.rho_c_min, g["pi"], g["pj"], g["pw"], n,
+    dt_cond = float(stable_time_step(k_max, model.mat.rho_c_min, gh["pi"], gh["pj"], gh["pw"], n,
                                      model.n0_lap, model.lam))
     dt_thermal = case.numerics.safety_factor * dt_cond
     dt_last = [0.0]
 
     ck_path = CK.checkpoint_path(out_path) if out_path is not None else None
-    fprint = CK.fingerprint(json.dumps(case.to_dict(), sort_keys=True), g["flux"],
+    fprint = CK.fingerprint(json.dumps(case.to_dict(), sort_keys=True), gh["flux"],
                             model.arc_pressure(parts.pos[:, 0]),
                             (model.arc.shear_stress(parts.pos[:, 0]) if model.arc is not None
                              else np.zeros(1)))
@@ -682,7 +673,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         fd, fw, fa = M.melt_extent(pos_initial, max_liquid, l0, mm)
         es = M.stored_energy(h, h0, model.vol, mm)
         err, rel = M.energy_balance(e_in, e_rad, e_conv, es)
-        vals = (d, w, a_, float(T[mm].max()), fd, fw, fa, float(g["q_arc"][mm].sum() * model.vol),
+        vals = (d, w, a_, float(T[mm].max()), fd, fw, fa, float(gh["q_arc"][mm].sum() * model.vol),
                 e_in, e_rad, e_conv, es, err, rel,
                 float(max_fluid_speed(parts.vel, parts.kind)),
                 float(surface_radial_velocity(parts.pos, parts.vel, g["mask"], 0.0)),
@@ -753,7 +744,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         while t < end - tol:
             T = temperature(h)
             if update_phase():
-                g = geometry(parts.pos, parts.kind, thermal=False, prev=g)  # masks: kind
+                g = geometry(parts.pos, parts.kind)  # masks depend on the kind
             kind = parts.kind.copy()
             a = accelerations(parts.pos, parts.vel, kind, T, g)
             p_x = model.arc_pressure(parts.pos[:, 0])
@@ -789,11 +780,12 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
             dt_heat += dt
             # energy step (Eqs. 8–15) over the flow steps since the last one, at a stop time
             # or when one more step of this size would pass the conduction limit
+            g = geometry(parts.pos, kind)
             if at_stop or dt_heat + dt > dt_thermal:
-                g = geometry(parts.pos, kind)
-                pa, pr, pc = energy_step(h, active, g["pi"], g["pj"], g["pw"], g["S"], g["q_arc"],
-                                         matv, kT_s, kv_s, kT_l, kv_l, model.par, dt_heat,
-                                         max_liquid, peak_T)
+                gh = heat_geometry(parts.pos, g)
+                pa, pr, pc = energy_step(h, active, gh["pi"], gh["pj"], gh["pw"], gh["S"],
+                                         gh["q_arc"], matv, kT_s, kv_s, kT_l, kv_l, model.par,
+                                         dt_heat, max_liquid, peak_T)
                 bad = np.nonzero(~np.isfinite(h))[0]
                 if bad.size:
                     status = (f"diverged: enthalpy of particle {bad[0]} is not finite at step "
@@ -803,8 +795,6 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 e_rad += pr * dt_heat
                 e_conv += pc * dt_heat
                 dt_heat = 0.0
-            else:
-                g = geometry(parts.pos, kind, thermal=False, prev=g)
             t = t_stop if at_stop else t + dt
             step += 1
             steps_this_run += 1
@@ -813,7 +803,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
             bar.update(dt)
             if t >= t_met - tol:
                 if update_phase():
-                    g = geometry(parts.pos, parts.kind, thermal=False, prev=g)
+                    g = geometry(parts.pos, parts.kind)
                 record_metrics()
                 t_met = next_time(out.metrics_interval, t)
             if t >= t_snap - tol or t >= end - tol:
@@ -833,7 +823,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
     final = {"x": parts.pos[:, 0].copy(), "y": parts.pos[:, 1].copy(), "temperature": T,
              "liquid_fraction": liquid_fraction(h), "max_liquid_fraction": max_liquid.copy(),
              "peak_temperature": peak_T.copy(), "receives_arc": g["receives"].copy(),
-             "surface_area": g["S"].copy(), "anode_heat_flux": g["flux"].copy(),
+             "surface_area": gh["S"].copy(), "anode_heat_flux": gh["flux"].copy(),
              "vx": parts.vel[:, 0].copy(), "vy": parts.vel[:, 1].copy()}
     res = PoolResult(case=case, out_path=Path(out_path) if out_path is not None else None,
                      dt=dt_sum / step if step else 0.0, dt_conduction=dt_cond, n_steps=step,
