@@ -77,7 +77,6 @@ import numba as nb
 import numpy as np
 
 from .free_surface import weighted_direction_sum
-from .mps import weight
 from .particles import DUMMY, FLUID, WALL
 
 DELTA_S_PAPER = 0.4
