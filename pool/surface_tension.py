@@ -164,14 +164,17 @@ def consistent_delta_s(re: float, l0: float) -> float:
 
 # --------------------------------------------------------------------------- surface geometry
 @nb.njit(cache=True)
-def density_and_normal(pos, indptr, indices, re):
+def density_and_normal(pos, indptr, indices, re, evaluate):
     """Number density n_i (Eq. 5, dimensionless) and unit inward normal
     n_i = Σ_j w_ij r_ij/|r_ij| normalised ((N, 2), zero where the sum vanishes: complete
-    symmetric neighbourhood or isolated particle), in one pass."""
+    symmetric neighbourhood or isolated particle), in one pass, for the particles with
+    ``evaluate[i] != 0`` (int8; 0 and a zero normal elsewhere)."""
     n = pos.shape[0]
     out = np.zeros((n, 2))
     nd = np.zeros(n)
     for i in range(n):
+        if evaluate[i] == 0:
+            continue
         gx, gy, s = weighted_direction_sum(i, pos, indptr, indices, re)
         nd[i] = s
         g = math.sqrt(gx * gx + gy * gy)
@@ -319,13 +322,21 @@ def corrected_surface_force(f_po, outer, cos_theta, delta_s, sin_min):
 
 
 def surface_geometry(pos, kind, indptr, indices, re_n, n0, re_st, beta=BETA_SURFACE,
-                     cone_half_angle=CONE_HALF_ANGLE):
+                     cone_half_angle=CONE_HALF_ANGLE, evaluate=None):
     """(number density, inward normal, outermost flags, cos θ) for the current positions.
 
     ``re_n`` [m] and ``n0``: number-density radius and its lattice value; ``re_st`` [m]: the
-    potential's r_e. The neighbour list must cover max(re_n, re_st).
+    potential's r_e. The neighbour list must cover max(re_n, re_st). ``evaluate`` (int8 mask,
+    default all): the particles whose density, normal and outermost flag are computed (0,
+    zero and unflagged elsewhere). cos θ of a flagged particle reads the flags of its
+    neighbours within ``re_st``, so it is exact where all of those are evaluated too.
     """
-    nd, normal = density_and_normal(pos, indptr, indices, re_n)
+    if evaluate is None:
+        evaluate = np.ones(pos.shape[0], dtype=np.int8)
+    else:
+        evaluate = np.ascontiguousarray(evaluate, dtype=np.int8)
+        kind = np.where(evaluate != 0, kind, -1).astype(kind.dtype)
+    nd, normal = density_and_normal(pos, indptr, indices, re_n, evaluate)
     outer = outermost_surface(pos, kind, nd, normal, indptr, indices, n0, beta, re_st,
                               cone_half_angle)
     cos_t = surface_angle_cos(pos, outer, normal, indptr, indices, re_st)

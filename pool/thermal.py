@@ -295,11 +295,19 @@ def top_surface_particles(pos, active, indptr, indices, l0):
     y_j > y_i (the column above it, within the neighbour radius, is empty): on a flat plate
     this is exactly the top row, one particle per column of width l0.
     """
+    return top_surface_among(pos, active, active, indptr, indices, l0)
+
+
+@nb.njit(cache=True)
+def top_surface_among(pos, active, candidates, indptr, indices, l0):
+    """:func:`top_surface_particles` evaluated only for the particles with
+    ``candidates[i] != 0`` (int8; 0 elsewhere); the column above is still searched among all
+    active particles, so a candidate's flag is the same as in the full evaluation."""
     n = pos.shape[0]
     top = np.zeros(n, dtype=np.int8)
     half = 0.5 * l0
     for i in range(n):
-        if active[i] == 0:
+        if active[i] == 0 or candidates[i] == 0:
             continue
         covered = False
         for p in range(indptr[i], indptr[i + 1]):

@@ -176,7 +176,8 @@ from .surface_tension import (capillary_time_step, corrected_surface_force, pote
                               potential_force, surface_geometry)
 from .surface_tension_laws import make_law
 from .thermal import (arc_heat_input, conduction_pairs, flat_face_area, solid_fraction,
-                      surface_area, temperature_from_enthalpy, top_surface_particles)
+                      surface_area, temperature_from_enthalpy, top_surface_among,
+                      top_surface_particles)
 from .timestep import max_fluid_speed, stable_dt
 from .wettability import wall_adhesion_force, wall_coefficient
 
@@ -505,16 +506,18 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         full = ws["full"]
         full.update_neighbors(pos)
         ip, ix = full.indptr, full.indices
-        # spatter has left the arc's reach and does not shade the surface under it
-        on_plate = np.where(spatter != 0, 0, active).astype(np.int8)
-        receives = top_surface_particles(pos, on_plate, ip, ix, l0)
+        # the forces act on liquid particles only: their geometry needs that of the liquid
+        # and of its neighbours (the flags θ reads), not the whole plate's
+        role = flow_band(kind, ip, ix)
+        near = ((role == 1) | (role == 2)).astype(np.int8)
+        receives = top_surface_among(pos, on_plate(), near, ip, ix, l0)
         # the surface line runs over liquid *and* solid surface particles (one substance):
         # θ of Eq. 20 at a liquid particle next to the solid surface is taken against the
         # solid surface particle beside it, which anchors the pool's edge to the plate
         # surface; the forces then act on the liquid particles only
         kind_surf = np.where(material != 0, FLUID, kind).astype(np.int8)
         _, normal, outer_all, cos_t = surface_geometry(pos, kind_surf, ip, ix, model.re_n,
-                                                       model.n0_n, model.re_st)
+                                                       model.n0_n, model.re_st, evaluate=near)
         fluid = (kind == FLUID).astype(np.int8)
         body = liquid_body(pos, fluid, ip, ix, model.re_n, BODY_MIN_LIQUID_NEIGHBOURS)
         # Eqs. 20–21 and the arc loads act on the outermost particles of the liquid body
@@ -522,13 +525,18 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         # docstring, "Liquid body")
         outer = (outer_all * body).astype(np.int8)
         mask = arc_loaded_particles(outer, receives, body)
-        return dict(ip=ip, ix=ix, receives=receives, normal=normal, outer=outer, cos_t=cos_t,
-                    mask=mask, body=body)
+        return dict(ip=ip, ix=ix, normal=normal, outer=outer, cos_t=cos_t, mask=mask, body=body)
+
+    def on_plate():
+        """Particles that can receive the arc: spatter has left the arc's reach and does not
+        shade the surface under it."""
+        return np.where(spatter != 0, 0, active).astype(np.int8)
 
     def heat_geometry(pos, g):
         """Conduction pairs, Eq. 12 areas and the arc heat input of the energy step at the
         positions of the surface geometry ``g`` (module docstring "Time step")."""
-        ip, ix, receives = g["ip"], g["ix"], g["receives"]
+        ip, ix = g["ip"], g["ix"]
+        receives = top_surface_particles(pos, on_plate(), ip, ix, l0)
         pi, pj, pw = conduction_pairs(pos, ip, ix, model.re_lap)
         nd = number_density_serial(pos, ip, ix, model.re_n)
         S = surface_area(nd, model.n0_n, l0, float(case.surface.n_sides)) * model.area_scale
@@ -547,7 +555,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         moved = np.any(pos != pos_initial, axis=1).astype(np.int8)
         S = exposed_area(S, moved, receives, width)
         S[spatter != 0] = 0.0                     # frozen spatter: out of the balance's area
-        return dict(pi=pi, pj=pj, pw=pw, S=S, flux=flux, q_arc=q_arc)
+        return dict(pi=pi, pj=pj, pw=pw, S=S, flux=flux, q_arc=q_arc, receives=receives)
 
     def temperature(h):
         return temperature_from_enthalpy(h, h_s, h_l, T_m, matv[3], matv[4], matv[5])
@@ -747,7 +755,13 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 g = geometry(parts.pos, parts.kind)  # masks depend on the kind
             kind = parts.kind.copy()
             a = accelerations(parts.pos, parts.vel, kind, T, g)
-            p_x = model.arc_pressure(parts.pos[:, 0])
+            if af.pressure_particles == "surface":
+                p_x = model.arc_pressure(parts.pos[:, 0])
+            else:                                   # read on the loaded particles only
+                p_x = np.zeros(n)
+                idx = np.nonzero(g["mask"])[0]
+                if idx.size:
+                    p_x[idx] = model.arc_pressure(parts.pos[idx, 0])
             if af.pressure_particles == "outermost":
                 p_dir = arc_dirichlet_pressure(g["mask"], p_x)
             elif af.pressure_particles == "traction":
@@ -822,7 +836,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
     T = temperature(h)
     final = {"x": parts.pos[:, 0].copy(), "y": parts.pos[:, 1].copy(), "temperature": T,
              "liquid_fraction": liquid_fraction(h), "max_liquid_fraction": max_liquid.copy(),
-             "peak_temperature": peak_T.copy(), "receives_arc": g["receives"].copy(),
+             "peak_temperature": peak_T.copy(), "receives_arc": gh["receives"].copy(),
              "surface_area": gh["S"].copy(), "anode_heat_flux": gh["flux"].copy(),
              "vx": parts.vel[:, 0].copy(), "vy": parts.vel[:, 1].copy()}
     res = PoolResult(case=case, out_path=Path(out_path) if out_path is not None else None,
