@@ -168,6 +168,7 @@ $defs:
           delta_s: {type: number, minimum: 0, description: "Eq. 20 correction constant [1]"}
           delta_m: {type: number, minimum: 0, description: "Eq. 21 correction constant [1]"}
           contact_angle_deg: {type: number, minimum: 0, maximum: 180, description: "liquid-wall contact angle [deg] (wall particles only)"}
+          tangential_traction: {enum: [viscous_layer, outermost], description: "viscous_layer: Marangoni force and arc shear shared with the layers below as the viscous Laplacian's boundary term; outermost: on the outermost particles (paper)"}
       arc_forces:
         type: object
         additionalProperties: false

@@ -50,6 +50,7 @@ surface_forces.sulfur_wt_pct           float      0.02                >= 0  [wt%
 surface_forces.delta_s                 float      1.656               >= 0  (Eq. 20; paper 0.4)
 surface_forces.delta_m                 float      0.4                 >= 0  (Eq. 21)
 surface_forces.contact_angle_deg       float      90.0                [0, 180] (wall particles only)
+surface_forces.tangential_traction     str        "viscous_layer"     "viscous_layer" | "outermost" (paper)
 arc_forces.shear_model                 str        "traction"          "traction" | "eq25" | "none"
 arc_forces.pressure_particles          str        "traction"          "traction" | "surface" | "outermost"
 arc_forces.gas_viscosity               float      2.6e-4              > 0   [Pa s] (Eq. 25 μ_gas)
@@ -221,6 +222,7 @@ VISCOSITY_MODELS = ("assael2006", "constant")
 SIGMA_LAWS = ("paper_table5", "linear", "sahoo1988")
 SHEAR_MODELS = ("traction", "eq25", "none")
 PRESSURE_PARTICLES = ("surface", "outermost", "traction")
+TANGENTIAL_TRACTIONS = ("viscous_layer", "outermost")
 
 
 @dataclass(frozen=True)
@@ -274,6 +276,12 @@ class SurfaceForcesConfig:
     issue-7 report; pool.weld docstring).
     contact_angle_deg: liquid–wall contact angle for WALL/DUMMY particles (the Table 5 plate
     has none: solid iron is the same substance and is wetted through C_LL).
+    tangential_traction: where the tangential surface loads (Marangoni force, arc shear) act —
+    "viscous_layer" (default): each outermost particle's load is shared with the layers
+    below it as the boundary term of the viscous Laplacian
+    (pool.viscosity.surface_traction_acceleration; same total force; the thermocapillary
+    layer's surface velocity 1.065 instead of 1.150 τh/(4μ) at h = 12 l0), "outermost": on
+    the outermost particles alone, as the paper applies Eq. 21.
     """
     law: str = "paper_table5"
     sign: float = -1.0
@@ -283,6 +291,7 @@ class SurfaceForcesConfig:
     delta_s: float = 1.656
     delta_m: float = 0.4
     contact_angle_deg: float = 90.0
+    tangential_traction: str = "viscous_layer"
 
     def validate(self, p="surface_forces"):
         _check(self.law in SIGMA_LAWS, f"{p}.law", f"must be one of {list(SIGMA_LAWS)}, got {self.law!r}")
@@ -293,6 +302,8 @@ class SurfaceForcesConfig:
         _check(self.delta_m >= 0, f"{p}.delta_m", f"must be >= 0, got {self.delta_m}")
         _check(0 <= self.contact_angle_deg <= 180, f"{p}.contact_angle_deg",
                f"must be in [0, 180], got {self.contact_angle_deg}")
+        _check(self.tangential_traction in TANGENTIAL_TRACTIONS, f"{p}.tangential_traction",
+               f"must be one of {list(TANGENTIAL_TRACTIONS)}, got {self.tangential_traction!r}")
 
 
 @dataclass(frozen=True)

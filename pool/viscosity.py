@@ -229,3 +229,84 @@ def viscous_acceleration_lsq(vel, pos, kind, nu, indptr, indices, re):
         a[i, 0] = s * (x[2, 0] + x[4, 0])
         a[i, 1] = s * (x[2, 1] + x[4, 1])
     return a
+
+
+# --------------------------------------------------------------------------- surface traction
+@nb.njit(cache=True)
+def surface_traction_acceleration(force, outer, normal, pos, kind, indptr, indices, re, n0,
+                                  lam, rho, l0):
+    """Tangential surface tractions as the boundary term of the viscous Laplacian [m s-2],
+    (N, 2).
+
+    ``force`` [N m-1 per unit depth], (N, 2): the traction force on each outermost particle
+    (``outer`` = 1) — the Marangoni force of Eqs. 21–22, an arc shear stress times l0 —
+    with ``normal`` the inward unit normals; ``re`` [m], ``n0``, ``lam`` [m²]: radius and
+    lattice constants of the viscous Laplacian (Eq. 3); ρ [kg m-3]; l0 [m].
+
+    Why. A surface stress τ is carried into the liquid by the shear stress μ ∂u/∂n. The MPS
+    Laplacian of a particle whose neighbourhood is cut by the free surface is one-sided: for
+    a velocity profile linear in depth, u = s d, it returns s c_k / l0 instead of 0 in the
+    k-th layer below the surface, with c_k = (2d/(n0 λ)) Σ_j w_kj (r_kj · n) l0, i.e. the
+    stress μ s leaving the top cell is spread over the layers within r_e (square lattice,
+    r_e = 3.1 l0: c = 0.722, 0.269, 0.009; Σ c_k = 1). A traction put on the outermost
+    layer alone (the paper's Eq. 21 force) is then balanced by only 0.722 of the continuum
+    stress there, and the top layer slides over the next at 1/0.722 times the continuum
+    shear (+13 % in the surface velocity of the thermocapillary layer at h = 12 l0,
+    :mod:`pool.validation.thermocapillary`). Here the traction of each outermost particle i
+    is shared among the FLUID particles k whose nearest outermost particle (within ``re``)
+    is i, in proportion to c_k = max(0, (2d/(n0 λ)) Σ_j w_kj (r_kj · n_i)) l0 (all kinds j,
+    as in the Laplacian), normalised over that group. So (a) the total force is the
+    paper's: Σ_k m a_k = Σ_i F_i exactly, for any arrangement, and (b) on a flat lattice the
+    linear profile u = −(τ/μ) d is an exact discrete steady state of viscosity + traction,
+    the continuum stress balance. An outermost particle with no such weight (an isolated
+    one) keeps its whole traction.
+    """
+    n = pos.shape[0]
+    owner = np.full(n, -1, dtype=np.int64)
+    c = np.zeros(n)
+    coef = 4.0 / (n0 * lam) * l0
+    for k in range(n):
+        if kind[k] != FLUID:
+            continue
+        if outer[k] != 0:
+            owner[k] = k
+        else:
+            best = re
+            for q in range(indptr[k], indptr[k + 1]):
+                j = indices[q]
+                if outer[j] == 0 or kind[j] != FLUID:
+                    continue
+                dx = pos[j, 0] - pos[k, 0]
+                dy = pos[j, 1] - pos[k, 1]
+                r = math.sqrt(dx * dx + dy * dy)
+                if r < best:
+                    best = r
+                    owner[k] = j
+        i = owner[k]
+        if i < 0:
+            continue
+        s = 0.0
+        for q in range(indptr[k], indptr[k + 1]):
+            j = indices[q]
+            dx = pos[j, 0] - pos[k, 0]
+            dy = pos[j, 1] - pos[k, 1]
+            w = weight(math.sqrt(dx * dx + dy * dy), re)
+            s += w * (dx * normal[i, 0] + dy * normal[i, 1])
+        c[k] = max(0.0, coef * s)
+    total = np.zeros(n)
+    for k in range(n):
+        if owner[k] >= 0:
+            total[owner[k]] += c[k]
+    a = np.zeros((n, 2))
+    m = rho * l0 * l0
+    for k in range(n):
+        i = owner[k]
+        if i < 0:
+            continue
+        if total[i] > 0.0:
+            f = c[k] / total[i] / m
+        else:
+            f = 1.0 / m if k == i else 0.0
+        a[k, 0] = f * force[i, 0]
+        a[k, 1] = f * force[i, 1]
+    return a

@@ -70,6 +70,19 @@ tracing ejected particles on the 41 × 15 / 121 × 41 plates; see the issue-7 re
   at T_m (the melting isotherm bounds the pool) instead of the law extrapolated to the
   solid's temperature, which pulled the liquid at the pool's edge towards the cold solid
   with up to ten times the in-pool σ difference.
+* Tangential surface loads (Marangoni force, arc shear) as the boundary term of the viscous
+  Laplacian (``surface_forces.tangential_traction = "viscous_layer"``, default;
+  :func:`pool.viscosity.surface_traction_acceleration`): each outermost particle's load is
+  shared with the layers below in the proportions in which the one-sided MPS Laplacian
+  spreads a surface stress (0.722 / 0.269 / 0.009 on the lattice), with the total force
+  unchanged. On the outermost particles alone (the paper, ``"outermost"``) the top layer
+  slid over the next at 1/0.722 of the continuum shear (thermocapillary layer +15 % instead
+  of +6.5 %, :mod:`pool.validation.thermocapillary`). Measured on the Table 5 plate
+  (Gaussian arc, 1.0 s, benchmarks/weld_pool.py): neg depth / width 2.40 / 8.52 mm →
+  2.17 / 9.85 mm, pos 2.55 / 7.82 mm → 2.70 / 7.72 mm, against 2.59 / 8.00 mm without flow:
+  the positive pool is now deeper than the conduction pool, as in the paper. At r0 = 0.3 mm
+  the pool of 0.4–0.6 s is 4–6 layers deep and the positive Gaussian case flowed outward
+  (+1.4 to +6 mm/s); the quick config and the reduced test therefore use r0 = 0.2 mm.
 * Marangoni force: its tangential part only (``tangential_only=True`` of
   :func:`pool.marangoni.marangoni_force`); the normal part of Eq. 21, of order (dσ/dn) l0,
   pressed the top particles into the solid.
@@ -179,6 +192,7 @@ from .thermal import (arc_heat_input, conduction_pairs, flat_face_area, solid_fr
                       surface_area, temperature_from_enthalpy, top_surface_among,
                       top_surface_particles)
 from .timestep import max_fluid_speed, stable_dt
+from .viscosity import surface_traction_acceleration
 from .wettability import wall_adhesion_force, wall_coefficient
 
 
@@ -571,21 +585,24 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         if sfc.delta_s > 0:
             fpo = potential_force(pos, kind, ip, ix, model.C0, model.re_st, l0)
             f += corrected_surface_force(fpo, g["outer"], g["cos_t"], sfc.delta_s, 0.5)
+        f += wall_adhesion_force(pos, kind, ip, ix, model.C_wall, model.re_st, l0)
+        a += f / (rho * l0 * l0)
+        # tangential loads on the outermost particles [N m-1]: Marangoni force and arc shear
+        f_t = np.zeros((n, 2))
         if sfc.delta_m > 0:
             # σ(T) is the liquid–gas surface tension: evaluated at max(T, T_m) (Eq. 22 note
             # in the module docstring), not extrapolated into the solid neighbours
             coef = coefficient_from_law(model.law, np.maximum(T, T_m), model.re_st, l0)
-            f += marangoni_force(pos, kind, g["outer"], g["normal"], coef, ip, ix, model.re_st,
-                                 l0, sfc.delta_m, True)
-        f += wall_adhesion_force(pos, kind, ip, ix, model.C_wall, model.re_st, l0)
-        a += f / (rho * l0 * l0)
+            f_t += marangoni_force(pos, kind, g["outer"], g["normal"], coef, ip, ix,
+                                   model.re_st, l0, sfc.delta_m, True)
         mask = g["mask"]
+        m_p = rho * l0 * l0
         if model.shear_model == "traction" and af.shear_scale > 0:
             tau = np.zeros(n)
             idx = np.nonzero(mask)[0]
             if idx.size:
                 tau[idx] = af.shear_scale * model.arc.shear_stress(pos[idx, 0])
-            a += shear_traction_acceleration(tau, g["normal"], mask, rho, l0)
+            f_t += m_p * shear_traction_acceleration(tau, g["normal"], mask, rho, l0)
         elif model.shear_model == "eq25" and af.shear_scale > 0:
             u_arc = np.zeros((n, 2))
             idx, xs, ys = arc_sample_points(pos, mask, l0)
@@ -593,8 +610,16 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 ux, uy = model.arc.velocity(xs, ys)
                 u_arc[idx, 0] = ux
                 u_arc[idx, 1] = uy
-            a += af.shear_scale * eq25_shear_acceleration(vel, u_arc, g["normal"], mask,
-                                                          af.gas_viscosity, rho, l0)
+            f_t += (m_p * af.shear_scale) * eq25_shear_acceleration(
+                vel, u_arc, g["normal"], mask, af.gas_viscosity, rho, l0)
+        if sfc.tangential_traction == "viscous_layer":
+            # shared with the layers below as the viscous Laplacian's boundary term, among the
+            # particles that move (the liquid body)
+            moving = np.where((kind == FLUID) & (g["body"] != 0), FLUID, SOLID).astype(np.int8)
+            a += surface_traction_acceleration(f_t, g["outer"], g["normal"], pos, moving, ip,
+                                               ix, model.re_lap, model.n0_lap, model.lam, rho, l0)
+        else:
+            a += f_t / m_p
         return np.ascontiguousarray(a)
 
     # ---- the flow step on the band of liquid + two solid shells

@@ -85,6 +85,61 @@ def test_viscous_operator_quadratic_profile():
     assert np.allclose(a[inner, 0], 2.0 * 2e-3, rtol=1e-9)
 
 
+def test_surface_traction_is_the_viscous_laplacians_boundary_term():
+    """pool.viscosity.surface_traction_acceleration: (a) on a flat lattice surface the
+    traction is shared by the top layers as c_k = (2d/(n0 λ)) Σ_j w_kj (r_kj·n) l0
+    (0.722, 0.269, 0.009 for r_e = 3.1 l0, computed here by direct sums), and a shear profile
+    linear in depth with μ du/dd = −τ is then an exact discrete steady state of viscosity +
+    traction (the continuum stress balance); (b) the total force is the outermost
+    particles' for any arrangement (momentum)."""
+    from pool.viscosity import surface_traction_acceleration
+
+    l0, rho, mu, tau = 1.0e-3, 1000.0, 0.1, 2.0
+    nx, nz = 30, 10
+    pos = square_lattice(nx, nz, l0)
+    n = len(pos)
+    kind = np.full(n, FLUID, dtype=np.int8)
+    re = 3.1 * l0
+    n0, lam = lattice_constants(re, l0)
+    ip, ix = neighbor_list_serial(pos, re * 1.01)
+    depth = pos[:, 1].max() - pos[:, 1]
+    outer = (depth < 1e-9).astype(np.int8)
+    normal = np.zeros((n, 2))
+    normal[:, 1] = -1.0
+    force = np.zeros((n, 2))
+    force[outer == 1, 0] = tau * l0
+    a = surface_traction_acceleration(force, outer, normal, pos, kind, ip, ix, re, n0, lam,
+                                      rho, l0)
+    # layer weights by direct lattice sums (one-sided neighbourhood)
+    m = 4
+    gx, gy = np.meshgrid(np.arange(-m, m + 1), np.arange(-m, m + 1), indexing="ij")
+    r = np.hypot(gx, gy).ravel()
+    dy = -gy.ravel()                                    # depth offset of the neighbour
+    w = np.where((r > 0) & (r < 3.1), 3.1 / np.where(r > 0, r, 1.0) - 1.0, 0.0)
+    n0_l, lam_l = w.sum(), (w * r**2).sum() / w.sum()
+    c = [4.0 / (n0_l * lam_l) * (w * dy)[(dy + k >= 0)].sum() for k in range(3)]
+    assert np.allclose(c, [0.722, 0.269, 0.0086], atol=5e-4)
+    col = np.abs(pos[:, 0] - np.unique(pos[:, 0])[15]) < 1e-9
+    for k in range(3):
+        at = col & (np.abs(depth - k * l0) < 1e-9)
+        assert a[at, 0][0] * rho * l0 / tau == pytest.approx(c[k] / sum(c), rel=1e-9)
+    vel = np.column_stack([-tau / mu * depth, np.zeros(n)])
+    av = viscous_acceleration(vel, pos, kind, np.full(n, mu / rho), ip, ix, re, n0, lam)
+    x = pos[:, 0] - pos[:, 0].min()
+    inner = (x > 3.5 * l0) & (x < (nx - 4.5) * l0) & (depth < 5 * l0)
+    assert np.abs(av[inner, 0] + a[inner, 0]).max() < 1e-9 * np.abs(a[inner, 0]).max()
+    # (b) momentum on a disordered layer with tractions in both directions
+    rng = np.random.default_rng(3)
+    pos2 = pos + rng.uniform(-0.15, 0.15, pos.shape) * l0
+    ip2, ix2 = neighbor_list_serial(pos2, re * 1.01)
+    f2 = np.zeros((n, 2))
+    f2[outer == 1] = rng.normal(size=(int(outer.sum()), 2)) * l0
+    a2 = surface_traction_acceleration(f2, outer, normal, pos2, kind, ip2, ix2, re, n0, lam,
+                                       rho, l0)
+    assert np.allclose((a2 * rho * l0 * l0).sum(axis=0), f2.sum(axis=0), rtol=1e-12,
+                       atol=1e-15)
+
+
 def test_free_surface_flags_surface_not_interior():
     l0 = 0.01
     rng = np.random.default_rng(6)

@@ -166,19 +166,22 @@ def test_velocity_figure_of_a_flow_run(coupled, tmp_path):
 
 
 def test_reduced_coupled_case_gives_the_papers_trend():
-    """Paper §5 on a reduced coupled case: 41 × 15 particles (12 mm × 4.2 mm), r0 = 0.3 mm,
+    """Paper §5 on a reduced coupled case: 61 × 22 particles (12 mm × 4.2 mm), r0 = 0.2 mm,
     the default Gaussian 200 A arc, 0.4 s of welding, every load on (surface tension,
     Marangoni, arc pressure and shear, buoyancy), σ(T) of Table 5 with both signs.
     dσ/dT < 0 pulls the surface liquid to the cold pool edge: outward surface flow and a
     wider, shallower pool than dσ/dT > 0. The liquid stays in the pool: (almost) no particle
     detaches and no particle stands more than 3 r0 above the plate.
-    Measured (session 3, capillary step bound at Courant 0.2 and the energy step over the
-    flow steps since the last, pool.weld "Time step"): mean outward surface velocity +14.4 /
-    −9.1 mm/s, fusion width 6.82 / 5.86 mm, depth 1.20 / 1.35 mm, depth/width 0.176 / 0.230,
-    highest particle 1.1 / 1.7 r0 above the plate, 0 / 1 detached particle (neg / pos),
-    14,097 / 24,202 steps. (Before, at Courant 1: +34.5 / −1.8 mm/s, 7.4 / 5.8 mm, 0.16 /
-    0.21.)"""
-    nx, ny, r0 = 41, 15, 3.0e-4
+    The plate is 61 × 22 particles at r0 = 0.2 mm: with the tangential loads shared by the
+    top layers (surface_forces.tangential_traction = "viscous_layer", the default) the
+    0.4-s pool at r0 = 0.3 mm (41 × 15) is only about four layers deep and its positive case
+    flows outward (+1.4 mm/s; width ratio neg/pos 1.08).
+    Measured (r0 = 0.2 mm, viscous_layer): mean outward surface velocity +20.0 / −3.9 mm/s,
+    fusion width 7.14 / 6.04 mm, depth 1.23 / 1.40 mm, depth/width 0.173 / 0.232, highest
+    particle 1.9 / 1.6 r0 above the plate, 0 / 1 detached particle (neg / pos), 25,173 /
+    44,136 steps. (Earlier, r0 = 0.3 mm with the loads on the outermost particles: +14.4 /
+    −9.1 mm/s, 6.82 / 5.86 mm, depth/width 0.176 / 0.230.)"""
+    nx, ny, r0 = 61, 22, 2.0e-4
     ld = gauss_load((-0.5 * nx * r0, 0.5 * nx * r0))
     out = {}
     for sign in (-1.0, 1.0):
@@ -198,7 +201,7 @@ def test_reduced_coupled_case_gives_the_papers_trend():
         out[sign] = (float(m["surface_radial_velocity"][1:].mean()),
                      float(m["fusion_width"][-1]), float(m["fusion_depth"][-1]))
     (u_neg, w_neg, d_neg), (u_pos, w_pos, d_pos) = out[-1.0], out[1.0]
-    assert u_neg > 0.0 and u_pos < 0.5 * u_neg, out                   # outward for neg only
+    assert u_neg > 0.0 and u_pos < 0.0, out                           # outward / inward
     assert w_neg > 1.1 * w_pos, out                                   # wider for neg
     assert d_neg / w_neg < d_pos / w_pos, out                         # shallower for neg
 
