@@ -105,17 +105,20 @@ tracing ejected particles on the 41 × 15 / 121 × 41 plates; see the issue-7 re
   R ≳ 2 mm) digs a crater 1.2 mm deep into the pool within 0.3 s; with 1.656 the surface
   stays within about one spacing of the plate's.
 
-Measured with these choices (default workflow from a fresh clone, 2026-12-12, session 3,
-capillary bound at Courant 0.2, energy step over the flow steps; Table 5 plate 121 × 41,
-r0 = 0.15 mm, 1.0 s, fusion zone at the end; conduction-only pool in brackets; surface velocity
-the mean over the second half): FEM arc — neg depth 2.83 mm, width 10.10 mm, depth/width
-0.280, +19 mm/s; pos 2.92 mm, 8.55 mm, 0.342, −10 mm/s [3.10 mm, 9.15 mm, 0.339]. Gaussian
-arc — neg 2.40 mm, 9.19 mm, 0.261, +35 mm/s; pos 2.55 mm, 7.82 mm, 0.326, −11 mm/s [2.59 mm,
-8.00 mm, 0.324]. Outward flow for neg, inward for pos, and the negative pool 18 % wider and
-3–6 % shallower than the positive one for both arcs; but the positive pools are 2–6 %
-shallower than the conduction-only pool (the paper's positive case is deeper). Energy
-balance closed to 4e-15. 11–19 surface particles were isolated and frozen as spatter by
-1.0 s; peak temperatures 4400–7200 K (no evaporation in the model). Earlier
+Measured with these choices (default workflow from a fresh clone, 2026-12-12, session 4:
+tangential loads shared by the top layers, capillary bound at Courant 0.2, energy step over
+the flow steps; Table 5 plate 121 × 41, r0 = 0.15 mm, 1.0 s, fusion zone at the end;
+conduction-only pool in brackets; surface velocity the mean over the second half): FEM arc —
+neg depth 2.70 mm, width 10.34 mm, depth/width 0.262, +27.6 mm/s; pos 3.15 mm, 8.58 mm, 0.367,
++1.1 mm/s (−14.5 mm/s over 0.2–0.4 s, about 0 after) [3.10 mm, 9.15 mm, 0.339]. Gaussian arc —
+neg 2.25 mm, 9.47 mm, 0.238, +22.6 mm/s; pos 2.86 mm, 7.65 mm, 0.374, −4.0 mm/s [2.59 mm,
+8.00 mm, 0.324]. The negative pools are wider and shallower, the positive ones narrower and
+deeper than the conduction pool, for both arcs; the surface flow is outward for neg and inward
+for pos except the FEM pos case after 0.4 s. Energy balance closed to 1.4e-15. 13–25 surface
+particles were isolated and frozen as spatter by 1.0 s; peak temperatures 4.8–6.3 kK (no
+evaporation in the model). Session 3, loads on the outermost particles: FEM neg 2.83 /
+10.10 mm, +19 mm/s, pos 2.92 / 8.55 mm, −10 mm/s; Gaussian neg 2.40 / 9.19 mm, +35 mm/s, pos
+2.55 / 7.82 mm, −11 mm/s (positive pools 2–6 % shallower than the conduction pool). Earlier
 (session 2, capillary bound at Courant 1, dt = 2.4e-5 s): FEM neg 2.75 / 9.74 mm, pos 2.85 /
 8.55 mm; Gaussian neg 2.40 / 8.58 mm, pos 2.41 / 7.67 mm, peak 5200–7000 K. Before the
 earlier choices (liquid body of 3 neighbours, Dirichlet arc pressure, δ_s = 0.4) the 41 × 15
