@@ -125,6 +125,15 @@ earlier choices (liquid body of 3 neighbours, Dirichlet arc pressure, δ_s = 0.4
 plate detached 4 particles and piled liquid 0.95 mm above the plate within 0.3 s, and the
 Table 5 plate 19 by 0.4 s.
 
+Known short (measured): the pool's surface flow is weak and chaotic — binned surface u_x of
+±10–40 mm/s that changes sign between 1-mm bins, against ~1 m/s from the scale estimate
+(τ²L/(ρμ))^(1/3) for τ ≈ 250 Pa. The thermocapillary layer of
+:mod:`pool.validation.thermocapillary` at these parameters (ρ = 7000 kg m-3, μ = 6e-3 Pa s,
+τ = 122.5 Pa, h = 1 mm, l0 = 0.1 mm) speeds up as expected for 3.5 ms (0.36 m/s) and then
+erupts (particles thrown tens of mm), with either tangential traction and with the capillary
+step at 0.2 or 0.5 of its bound: at a particle Reynolds number u l0/ν ≈ 50 nothing damps the
+particle-scale disorder of the free surface that the explicit surface tension feeds.
+
 The flow step runs on a *band*: the FLUID particles plus two shells of SOLID neighbours
 (within the flow neighbour radius 3.6 l0 of a fluid particle, and of those): the first shell
 keeps kind SOLID (immobile wall in the PPE, no slip), the second becomes DUMMY (it completes
