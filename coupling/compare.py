@@ -8,8 +8,10 @@ end of the run (the largest extent of melting, what a macro-section of the weld 
 their ratio, the peak temperature, the peak particle speed and the final relative
 energy-balance error (``summary.csv``, header fixed: :data:`HEADER`). Next to it,
 ``--extra`` writes ``summary_extra.csv`` and a Markdown table with the melted (fusion) area,
-the final liquid-pool depth and width, the mean outward surface velocity over the run
-(flow mode: > 0 outward, < 0 inward, paper §5's trend) and the number of spatter particles.
+the final liquid-pool depth and width, the mean outward surface velocity over the run and
+over its second half (the developed pool; the first melt is a film that the arc shear drives
+outward whatever the sign of dσ/dT) (flow mode: > 0 outward, < 0 inward, paper §5's trend)
+and the number of spatter particles.
 A pool run without flow (conduction mode) has no velocity (no ``max_speed``
 metric in its pool.nc): its ``max_speed_m_s`` is written as ``nan``, not 0.
 """
@@ -47,18 +49,23 @@ def run_summary(run: str, ds: xr.Dataset) -> dict:
 
 
 EXTRA_HEADER = ("run", "fusion_area_m2", "pool_depth_m", "pool_width_m",
-                "mean_surface_radial_velocity_m_s", "n_spatter")
+                "mean_surface_radial_velocity_m_s", "late_surface_radial_velocity_m_s",
+                "n_spatter")
 
 
 def run_extra(run: str, ds: xr.Dataset) -> dict:
     """Melted area [m² per unit depth of the 2-D section] and flow-trend figures of one run."""
     def last(name):
         return float(ds[name].values[-1]) if name in ds else math.nan
-    ur = (float(ds["surface_radial_velocity"].values[1:].mean())
-          if "surface_radial_velocity" in ds and ds["surface_radial_velocity"].size > 1 else math.nan)
+    ur = ul = math.nan
+    if "surface_radial_velocity" in ds and ds["surface_radial_velocity"].size > 1:
+        v = ds["surface_radial_velocity"]
+        ur = float(v.values[1:].mean())
+        t = v[v.dims[0]].values
+        ul = float(v.values[t >= 0.5 * t[-1]].mean())
     return {"run": run, "fusion_area_m2": last("fusion_area"), "pool_depth_m": last("pool_depth"),
             "pool_width_m": last("pool_width"), "mean_surface_radial_velocity_m_s": ur,
-            "n_spatter": last("n_spatter")}
+            "late_surface_radial_velocity_m_s": ul, "n_spatter": last("n_spatter")}
 
 
 def write_extra(rows: list[dict], csv_path, md_path=None) -> Path:

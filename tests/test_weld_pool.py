@@ -209,7 +209,8 @@ def test_reduced_coupled_case_gives_the_papers_trend():
 def test_compare_extra_table_holds_the_melted_area(coupled, tmp_path):
     """The melted (fusion) area sits next to summary.csv (whose header stays as agreed): the
     area of the original plate that melted, Σ_i max liquid fraction_i · l0² (pool.metrics),
-    with the flow direction and the detached-particle count of the run."""
+    with the flow direction (over the run and over its second half) and the detached-particle
+    count of the run."""
     import csv
 
     from coupling.compare import main as compare_main
@@ -226,6 +227,12 @@ def test_compare_extra_table_holds_the_melted_area(coupled, tmp_path):
     with xr.open_dataset(out) as ds:
         fmax = ds["max_liquid_fraction"].values
         assert float(rows[0]["n_spatter"]) == float(ds["n_spatter"].values[-1])
+        v = ds["surface_radial_velocity"]
+        t = v[v.dims[0]].values
+        late = float(v.values[t >= 0.5 * t[-1]].mean())
+    # the developed pool's flow direction: mean over the second half of the run
+    assert float(rows[0]["late_surface_radial_velocity_m_s"]) == pytest.approx(late, rel=1e-5,
+                                                                              abs=1e-12)
     area = float(rows[0]["fusion_area_m2"])
     assert area > 0 and area == pytest.approx(fmax.sum() * R0 * R0, rel=1e-5)
     assert (tmp_path / "e.md").read_text().startswith("| run | fusion_area_m2")
