@@ -53,17 +53,17 @@ def pool_case(name: str, spacing: float, end_time: float, dt_max: float, shear: 
 
 
 def summarize(res) -> dict:
+    from pool.metrics import second_half_mean
+
     m = res.metrics
-    t = m["time"]
-    late = t >= 0.5 * t[-1]
     d, w = float(m["fusion_depth"][-1]), float(m["fusion_width"][-1])
-    srv = m["surface_radial_velocity"][late]
     return {
         "pool_depth_m": float(m["pool_depth"][-1]), "pool_width_m": float(m["pool_width"][-1]),
         "fusion_depth_m": d, "fusion_width_m": w,
         "depth_to_width": d / w if w > 0 else math.nan,
         "max_temperature_K": float(m["max_temperature"][-1]),
-        "surface_radial_velocity_mean_late_m_s": float(np.mean(srv)) if srv.size else math.nan,
+        "surface_radial_velocity_mean_late_m_s": second_half_mean(m["time"],
+                                                                  m["surface_radial_velocity"]),
         "max_speed_m_s": float(np.max(m["max_speed"])),
         "n_fluid_final": int(m["n_fluid"][-1]), "n_spatter_final": int(m["n_spatter"][-1]),
         "energy_balance_relative_error_max": float(np.max(np.abs(m["energy_balance_relative_error"][1:]))),

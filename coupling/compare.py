@@ -27,6 +27,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from pool.metrics import second_half_mean  # noqa: E402
+
 from .summary import write_csv  # noqa: E402
 
 HEADER = ("run", "arc_case", "pool_case", "depth_m", "width_m", "depth_over_width", "max_T_K",
@@ -61,8 +63,7 @@ def run_extra(run: str, ds: xr.Dataset) -> dict:
     if "surface_radial_velocity" in ds and ds["surface_radial_velocity"].size > 1:
         v = ds["surface_radial_velocity"]
         ur = float(v.values[1:].mean())
-        t = v[v.dims[0]].values
-        ul = float(v.values[t >= 0.5 * t[-1]].mean())
+        ul = second_half_mean(v[v.dims[0]].values, v.values)
     return {"run": run, "fusion_area_m2": last("fusion_area"), "pool_depth_m": last("pool_depth"),
             "pool_width_m": last("pool_width"), "mean_surface_radial_velocity_m_s": ur,
             "late_surface_radial_velocity_m_s": ul, "n_spatter": last("n_spatter")}

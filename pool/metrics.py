@@ -15,6 +15,8 @@ immobile lattice of conduction mode; for moved particles the nearest bin is used
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -54,3 +56,12 @@ def energy_balance(e_in: float, e_rad: float, e_conv: float, e_stored: float) ->
     err = e_in - e_rad - e_conv - e_stored
     scale = abs(e_in) if e_in != 0 else (abs(e_stored) + abs(e_rad) + abs(e_conv))
     return err, (err / scale if scale > 0 else 0.0)
+
+
+def second_half_mean(t: np.ndarray, values: np.ndarray) -> float:
+    """Mean of ``values`` over the samples with t ≥ t_end/2 (the developed state of a run,
+    e.g. the weld pool's surface flow direction once the first-melt film is a pool); nan if
+    there are none."""
+    t = np.asarray(t)
+    v = np.asarray(values)[t >= 0.5 * t[-1]] if t.size else np.empty(0)
+    return float(v.mean()) if v.size else math.nan

@@ -551,7 +551,15 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         # docstring, "Liquid body")
         outer = (outer_all * body).astype(np.int8)
         mask = arc_loaded_particles(outer, receives, body)
-        return dict(ip=ip, ix=ix, normal=normal, outer=outer, cos_t=cos_t, mask=mask, body=body)
+        # only the liquid body moves: a molten particle outside it (the one-layer film of the
+        # first melt, a lone molten particle, liquid that climbed onto the rim) is held like
+        # the solid it touches (it stays liquid thermally and rejoins the flow when the pool
+        # reaches it); ``moving`` is the kind the flow step and the shared tractions see
+        held = (kind == FLUID) & (body == 0)
+        moving = kind.copy()
+        moving[held] = SOLID
+        return dict(ip=ip, ix=ix, normal=normal, outer=outer, cos_t=cos_t, mask=mask, body=body,
+                    held=held, moving=moving)
 
     def on_plate():
         """Particles that can receive the arc: spatter has left the arc's reach and does not
@@ -627,25 +635,19 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         if sfc.tangential_traction == "viscous_layer":
             # shared with the layers below as the viscous Laplacian's boundary term, among the
             # particles that move (the liquid body)
-            moving = np.where((kind == FLUID) & (g["body"] != 0), FLUID, SOLID).astype(np.int8)
-            a += surface_traction_acceleration(f_t, g["outer"], g["normal"], pos, moving, ip,
-                                               ix, model.re_lap, model.n0_lap, model.lam, rho, l0)
+            a += surface_traction_acceleration(f_t, g["outer"], g["normal"], pos, g["moving"],
+                                               ip, ix, model.re_lap, model.n0_lap, model.lam,
+                                               rho, l0)
         else:
             a += f_t / m_p
         return np.ascontiguousarray(a)
 
     # ---- the flow step on the band of liquid + two solid shells
-    def move(dt, kind, T, a, p_dir, g):
-        # only the liquid body moves: a molten particle with fewer than
-        # BODY_MIN_LIQUID_NEIGHBOURS liquid neighbours (the one-layer film of the first melt,
-        # a lone molten particle, liquid that climbed onto the rim) is held
-        # like the solid it touches (it stays liquid thermally and rejoins the flow when the
-        # pool reaches it)
-        held = (kind == FLUID) & (g["body"] == 0)
-        if np.any(held):
-            kind = kind.copy()
-            kind[held] = SOLID
-            parts.vel[held] = 0.0
+    def move(dt, T, a, p_dir, g):
+        # the liquid body moves; held molten particles are at rest (geometry, "moving")
+        kind = g["moving"]
+        if np.any(g["held"]):
+            parts.vel[g["held"]] = 0.0
         role = flow_band(kind, g["ip"], g["ix"])
         idx = np.nonzero(role)[0]
         if not np.any(role == 1):
@@ -822,7 +824,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 a += mushy_zone_damping(parts.vel, kind, liquid_fraction(h), fl.mushy_constant,
                                         rho, dt, 1e-3)
             try:
-                info = move(dt, kind, T, a, p_dir, g)
+                info = move(dt, T, a, p_dir, g)
             except FlowDivergence as exc:
                 status = f"diverged: {exc} (pool step {step}, t = {t:.6g} s)"
                 break
