@@ -22,6 +22,7 @@ import math
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -52,7 +53,7 @@ def run_summary(run: str, ds: xr.Dataset) -> dict:
 
 EXTRA_HEADER = ("run", "fusion_area_m2", "pool_depth_m", "pool_width_m",
                 "mean_surface_radial_velocity_m_s", "late_surface_radial_velocity_m_s",
-                "n_spatter")
+                "n_spatter", "late_surface_load_coverage")
 
 
 def run_extra(run: str, ds: xr.Dataset) -> dict:
@@ -64,9 +65,16 @@ def run_extra(run: str, ds: xr.Dataset) -> dict:
         v = ds["surface_radial_velocity"]
         ur = float(v.values[1:].mean())
         ul = second_half_mean(v[v.dims[0]].values, v.values)
+    cov = math.nan
+    if "surface_load_coverage" in ds and ds["surface_load_coverage"].size > 1:
+        c = ds["surface_load_coverage"]
+        keep = np.isfinite(c.values)
+        if keep.any():
+            cov = second_half_mean(c[c.dims[0]].values[keep], c.values[keep])
     return {"run": run, "fusion_area_m2": last("fusion_area"), "pool_depth_m": last("pool_depth"),
             "pool_width_m": last("pool_width"), "mean_surface_radial_velocity_m_s": ur,
-            "late_surface_radial_velocity_m_s": ul, "n_spatter": last("n_spatter")}
+            "late_surface_radial_velocity_m_s": ul, "n_spatter": last("n_spatter"),
+            "late_surface_load_coverage": cov}
 
 
 def write_extra(rows: list[dict], csv_path, md_path=None) -> Path:

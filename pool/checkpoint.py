@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-FORMAT = "arcpool-pool-checkpoint/1"
+FORMAT = "arcpool-pool-checkpoint/2"
 
 
 class PoolInterrupted(RuntimeError):

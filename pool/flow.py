@@ -317,7 +317,7 @@ def filter_neighbors(pos, indptr, indices, radius):
                 out[p] = j
                 p += 1
         out_ptr[i + 1] = p
-    return out_ptr, out[:p].copy()
+    return out_ptr, out[:p]
 
 
 @nb.njit(cache=True)

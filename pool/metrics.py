@@ -65,3 +65,21 @@ def second_half_mean(t: np.ndarray, values: np.ndarray) -> float:
     t = np.asarray(t)
     v = np.asarray(values)[t >= 0.5 * t[-1]] if t.size else np.empty(0)
     return float(v.mean()) if v.size else math.nan
+
+
+def surface_load_coverage(loaded: np.ndarray, liquid_surface: np.ndarray) -> float:
+    """Fraction of the liquid top-surface particles (``liquid_surface`` != 0) that carry the
+    surface loads (``loaded`` != 0: outermost, in the liquid body, facing the arc), [1];
+    nan while there is no liquid surface.
+
+    A health figure of the weld pool's free surface: on an ordered surface every liquid
+    particle of the top row is outermost and loaded (coverage 1); where the surface is
+    ragged (particles above it block the outward cone of the outermost test, or fall outside
+    the liquid body and are held) the surface tension, Marangoni force and arc loads reach
+    only the covered fraction of it.
+    """
+    surf = np.asarray(liquid_surface) != 0
+    m = int(np.count_nonzero(surf))
+    if m == 0:
+        return math.nan
+    return float(np.count_nonzero(surf & (np.asarray(loaded) != 0))) / m

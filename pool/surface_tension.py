@@ -262,15 +262,15 @@ def surface_angle_cos(pos, outer, normal, indptr, indices, re):
 
 # --------------------------------------------------------------------------- forces
 @nb.njit(cache=True)
-def pair_potential_force(pos, kind, indptr, indices, coef, re, l0, walls):
-    """Σ_j C φ'(|r_ij|) r_ij/|r_ij| on every FLUID particle [N m-1 per unit depth], (N, 2)
-    (paper Eq. 19), over neighbours j of one class: the material (FLUID or SOLID) when
-    ``walls`` is False, the container (WALL or DUMMY, for wettability) when True.
-    ``coef`` = C [N m-3]."""
+def pair_potential_force_on(pos, kind, only, indptr, indices, coef, re, l0, walls):
+    """Σ_j C φ'(|r_ij|) r_ij/|r_ij| on the FLUID particles with ``only[i] != 0`` [N m-1 per
+    unit depth], (N, 2), zero elsewhere (paper Eq. 19), over neighbours j of one class: the
+    material (FLUID or SOLID) when ``walls`` is False, the container (WALL or DUMMY, for
+    wettability) when True. ``coef`` = C [N m-3]."""
     n = pos.shape[0]
     out = np.zeros((n, 2))
     for i in range(n):
-        if kind[i] != FLUID:
+        if kind[i] != FLUID or only[i] == 0:
             continue
         fx = 0.0
         fy = 0.0
@@ -293,6 +293,13 @@ def pair_potential_force(pos, kind, indptr, indices, coef, re, l0, walls):
 
 
 @nb.njit(cache=True)
+def pair_potential_force(pos, kind, indptr, indices, coef, re, l0, walls):
+    """:func:`pair_potential_force_on` on every FLUID particle."""
+    return pair_potential_force_on(pos, kind, np.ones(pos.shape[0], dtype=np.int8), indptr,
+                                   indices, coef, re, l0, walls)
+
+
+@nb.njit(cache=True)
 def potential_force(pos, kind, indptr, indices, coef, re, l0):
     """F_i^po of Eq. 19 on every FLUID particle [N m-1 per unit depth], (N, 2).
 
@@ -300,6 +307,13 @@ def potential_force(pos, kind, indptr, indices, coef, re, l0):
     substance; walls interact through :mod:`pool.wettability`). ``coef`` = C [N m-3].
     """
     return pair_potential_force(pos, kind, indptr, indices, coef, re, l0, False)
+
+
+@nb.njit(cache=True)
+def outermost_potential_force(pos, kind, outer, indptr, indices, coef, re, l0):
+    """F_i^po of Eq. 19 on the outermost particles (``outer`` = 1) only, zero elsewhere: the
+    input of Eq. 20, which acts on those alone (same sums as :func:`potential_force`)."""
+    return pair_potential_force_on(pos, kind, outer, indptr, indices, coef, re, l0, False)
 
 
 @nb.njit(cache=True)
@@ -353,7 +367,7 @@ def surface_tension_force(pos, kind, indptr, indices, sigma, re_st, l0, re_n, n0
         geometry = surface_geometry(pos, kind, indptr, indices, re_n, n0, re_st)
     _, _, outer, cos_t = geometry
     c = float(potential_coefficient(sigma, re_st, l0))
-    f_po = potential_force(pos, kind, indptr, indices, c, re_st, l0)
+    f_po = outermost_potential_force(pos, kind, outer, indptr, indices, c, re_st, l0)
     return corrected_surface_force(f_po, outer, cos_t, float(delta_s), float(sin_min)), geometry
 
 

@@ -198,7 +198,7 @@ from .marangoni import coefficient_from_law, marangoni_force
 from .mps import number_density_serial
 from .particles import DUMMY, FLUID, SOLID, Particles
 from .surface_tension import (capillary_time_step, corrected_surface_force, potential_coefficient,
-                              potential_force, surface_geometry)
+                              outermost_potential_force, surface_geometry)
 from .surface_tension_laws import make_law
 from .thermal import (arc_heat_input, conduction_pairs, flat_face_area, solid_fraction,
                       surface_area, temperature_from_enthalpy, top_surface_among,
@@ -398,7 +398,8 @@ on the solid has at most 4 (±l0, ±2 l0 in its row); one in a melt two layers d
 least 5 (its row and the 3 of the row below within 2.1 l0), so 5 is the smallest count that
 leaves a one-particle film out."""
 
-FLOW_METRICS = ("max_speed", "surface_radial_velocity", "n_fluid", "n_spatter", "time_step")
+FLOW_METRICS = ("max_speed", "surface_radial_velocity", "n_fluid", "n_spatter", "time_step",
+                "surface_load_coverage")
 FLOW_SNAPSHOTS = ("vx", "vy", "pressure")
 
 
@@ -559,6 +560,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         moving = kind.copy()
         moving[held] = SOLID
         return dict(ip=ip, ix=ix, normal=normal, outer=outer, cos_t=cos_t, mask=mask, body=body,
+                    liquid_top=((receives != 0) & (kind == FLUID)).astype(np.int8),
                     held=held, moving=moving)
 
     def on_plate():
@@ -603,7 +605,8 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         a = boussinesq_acceleration(T, kind, fl.thermal_expansion, T_m, gx, gy)
         f = np.zeros((n, 2))
         if sfc.delta_s > 0:
-            fpo = potential_force(pos, kind, ip, ix, model.C0, model.re_st, l0)
+            fpo = outermost_potential_force(pos, kind, g["outer"], ip, ix, model.C0, model.re_st,
+                                            l0)
             f += corrected_surface_force(fpo, g["outer"], g["cos_t"], sfc.delta_s, 0.5)
         f += wall_adhesion_force(pos, kind, ip, ix, model.C_wall, model.re_st, l0)
         a += f / (rho * l0 * l0)
@@ -725,7 +728,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 float(max_fluid_speed(parts.vel, parts.kind)),
                 float(surface_radial_velocity(parts.pos, parts.vel, g["mask"], 0.0)),
                 float(np.count_nonzero(parts.kind == FLUID)), float(np.count_nonzero(spatter)),
-                dt_last[0])
+                dt_last[0], M.surface_load_coverage(g["mask"], g["liquid_top"]))
         met_t.append(t)
         for key, v in zip(met_keys, vals):
             mets[key].append(v)

@@ -238,7 +238,21 @@ def test_compare_extra_table_holds_the_melted_area(coupled, tmp_path):
                                                                               abs=1e-12)
     area = float(rows[0]["fusion_area_m2"])
     assert area > 0 and area == pytest.approx(fmax.sum() * R0 * R0, rel=1e-5)
+    cov = float(rows[0]["late_surface_load_coverage"])
+    assert 0.0 <= cov <= 1.0
     assert (tmp_path / "e.md").read_text().startswith("| run | fusion_area_m2")
+
+
+def test_surface_load_coverage_counts_the_loaded_share_of_the_liquid_surface():
+    """pool.metrics.surface_load_coverage: loaded liquid top-surface particles over all of
+    them; a loaded particle off the liquid surface does not count; nan without a surface."""
+    from pool.metrics import surface_load_coverage
+
+    surf = np.array([1, 1, 1, 1, 0, 0], dtype=np.int8)
+    loaded = np.array([1, 0, 1, 1, 1, 0], dtype=np.int8)
+    assert surface_load_coverage(loaded, surf) == pytest.approx(0.75)
+    assert surface_load_coverage(surf, surf) == 1.0
+    assert math.isnan(surface_load_coverage(loaded, np.zeros(6, dtype=np.int8)))
 
 
 def test_projected_surface_width_partitions_the_surface():
