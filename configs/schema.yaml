@@ -169,6 +169,7 @@ $defs:
           delta_m: {type: number, minimum: 0, description: "Eq. 21 correction constant [1]"}
           contact_angle_deg: {type: number, minimum: 0, maximum: 180, description: "liquid-wall contact angle [deg] (wall particles only)"}
           tangential_traction: {enum: [viscous_layer, outermost], description: "viscous_layer: Marangoni force and arc shear shared with the layers below as the viscous Laplacian's boundary term; outermost: on the outermost particles (paper)"}
+          sin_min: {type: number, exclusiveMinimum: 0, maximum: 1, description: "lower bound of sin(theta) in the Eq. 20 gain cos/sin^3 [1]; 1: at most the string tension 2 sigma per particle"}
       arc_forces:
         type: object
         additionalProperties: false

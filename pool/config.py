@@ -51,6 +51,7 @@ surface_forces.delta_s                 float      1.656               >= 0  (Eq.
 surface_forces.delta_m                 float      0.4                 >= 0  (Eq. 21)
 surface_forces.contact_angle_deg       float      90.0                [0, 180] (wall particles only)
 surface_forces.tangential_traction     str        "viscous_layer"     "viscous_layer" | "outermost" (paper)
+surface_forces.sin_min                 float      0.5                 (0, 1]  (Eq. 20 sin θ bound; 1: string tension)
 arc_forces.shear_model                 str        "traction"          "traction" | "eq25" | "none"
 arc_forces.pressure_particles          str        "traction"          "traction" | "surface" | "outermost"
 arc_forces.gas_viscosity               float      2.6e-4              > 0   [Pa s] (Eq. 25 μ_gas)
@@ -282,6 +283,13 @@ class SurfaceForcesConfig:
     (pool.viscosity.surface_traction_acceleration; same total force; the thermocapillary
     layer's surface velocity 1.065 instead of 1.150 τh/(4μ) at h = 12 l0), "outermost": on
     the outermost particles alone, as the paper applies Eq. 21.
+    sin_min: lower bound of sin θ_i in Eq. 20's gain δ_s cos θ / sin³ θ (default 0.5): a
+    sharp corner of the surface gets up to 8 times the string tension 2σ cos θ of its two
+    chords. 1.0: the gain is δ_s cos θ, so with δ_s* an outermost particle gets at most the
+    string tension 2σ cos θ ≤ 2σ; on a weakly curved surface (cos θ ≈ l0/2R) the two agree to
+    (l0/2R)². Measured on the weld pool (pool.weld docstring, "Eq. 20 at sharp corners"):
+    1.0 makes the negative pool flow faster outward and spread wider with fewer detached
+    particles, but weakens the positive pool's inward flow, so it is not the default.
     """
     law: str = "paper_table5"
     sign: float = -1.0
@@ -292,6 +300,7 @@ class SurfaceForcesConfig:
     delta_m: float = 0.4
     contact_angle_deg: float = 90.0
     tangential_traction: str = "viscous_layer"
+    sin_min: float = 0.5
 
     def validate(self, p="surface_forces"):
         _check(self.law in SIGMA_LAWS, f"{p}.law", f"must be one of {list(SIGMA_LAWS)}, got {self.law!r}")
@@ -304,6 +313,7 @@ class SurfaceForcesConfig:
                f"must be in [0, 180], got {self.contact_angle_deg}")
         _check(self.tangential_traction in TANGENTIAL_TRACTIONS, f"{p}.tangential_traction",
                f"must be one of {list(TANGENTIAL_TRACTIONS)}, got {self.tangential_traction!r}")
+        _check(0 < self.sin_min <= 1, f"{p}.sin_min", f"must be in (0, 1], got {self.sin_min}")
 
 
 @dataclass(frozen=True)

@@ -49,7 +49,8 @@ particle i and other particle"). Interpretation used here (documented, tested):
    cos θ ≈ s/(2R) (s the chord), so the force is proportional to the curvature and
    points inward; a concave surface gives cos θ < 0, an outward force. sin θ is bounded
    below by ``sin_min`` (default 0.5) so that a sharp corner cannot produce an
-   unbounded force.
+   unbounded force (1.0 drops the 1/sin³ θ gain: at most the string tension 2σ cos θ of the
+   two chords with δ_s*; ``surface_forces.sin_min``, measured in :mod:`pool.weld`).
 
 Because F^po of an outermost particle of a flat lattice surface is F_flat = C f_flat (the
 half-plane sum f_flat = Σ_j φ'(r_ij) (n·r_ij)/r_ij), Eq. 20 at small curvature is the

@@ -125,6 +125,23 @@ earlier choices (liquid body of 3 neighbours, Dirichlet arc pressure, δ_s = 0.4
 plate detached 4 particles and piled liquid 0.95 mm above the plate within 0.3 s, and the
 Table 5 plate 19 by 0.4 s.
 
+* Eq. 20 at sharp corners: ``surface_forces.sin_min`` bounds sin θ in the gain
+  δ_s cos θ / sin³ θ (0.5, default; 1.0: the string tension 2σ cos θ ≤ 2σ, see
+  :class:`pool.config.SurfaceForcesConfig`). Measured (2026-12-12, session 5), Table 5 plate,
+  Gaussian arc, 0.6 s, three runs each that differ only in the checkpoint interval (0.15 /
+  0.1 / 0.2 s: the neighbour lists are rebuilt at other steps, which samples the chaotic
+  flow): neg with 0.5 — late-half surface velocity +32.8 / +35.1 / +38.3 mm/s, fusion width
+  7.98 / 8.11 / 8.48 mm, depth 1.60 / 1.65 / 1.56 mm, 10 / 8 / 6 detached particles, peak
+  3687 / 4298 / 3386 K; with 1.0 — +60.4 / +51.9 / +44.6 mm/s, 9.06 / 8.66 / 8.55 mm,
+  1.55 / 1.50 / 1.52 mm, 3 / 4 / 4, 3191 / 3554 / 3417 K. pos with 0.5 — −14.6 / −8.3 /
+  +0.4 mm/s, 6.64 / 6.67 / 6.75 mm, 1.88 / 1.87 / 1.85 mm; with 1.0 — −6.2 / −15.7 /
+  +1.7 mm/s, 6.69 / 6.57 / 6.56 mm, 1.82 / 1.95 / 1.95 mm. The reduced test case (61 × 22,
+  r0 = 0.2 mm, 0.4 s, run mean) pos: −3.9 / −18.2 / −3.7 / −12.6 mm/s with 0.5 against
+  +1.8 / −4.4 / +5.0 / −10.3 mm/s with 1.0 (neg +20.0 → +33.4 mm/s). So 1.0 strengthens the
+  negative pool's outward flow and widening and halves its spatter, but weakens the positive
+  pool's inward surface flow (the arc shear, 150 Pa at 2 mm for the Gaussian arc, competes
+  with a Marangoni stress that better convection makes smaller); 0.5 stays the default.
+
 Known short (measured): the pool's surface flow is weak and chaotic — binned surface u_x of
 ±10–40 mm/s that changes sign between 1-mm bins, against ~1 m/s from the scale estimate
 (τ²L/(ρμ))^(1/3) for τ ≈ 250 Pa. The thermocapillary layer of
@@ -133,6 +150,25 @@ Known short (measured): the pool's surface flow is weak and chaotic — binned s
 erupts (particles thrown tens of mm), with either tangential traction and with the capillary
 step at 0.2 or 0.5 of its bound: at a particle Reynolds number u l0/ν ≈ 50 nothing damps the
 particle-scale disorder of the free surface that the explicit surface tension feeds.
+Why the surface flow is weak (diagnosed in session 5 with the ``surface_load_coverage``
+metric, the share of the liquid top-surface particles that carry the surface loads): the
+pool's free surface becomes ragged and sparse, and the surface tension, Marangoni force and
+arc loads reach only a fraction of it. Table 5 plate, Gaussian arc, neg: coverage 0.44–0.51
+over 0.07–0.18 s, falling to 0.12–0.29 over 0.54–0.6 s (three runs above); near 0.55 s the liquid top surface
+had 54 particles, of them 25 outermost (26 others have a particle in their outward cone within
+r_e, 3 are dense) and 14 outermost and in the liquid body; the number density of the top
+particles, 0.66–0.8 n0 on the first melt, is 0.04–0.35 n0 later (loose particles on the
+pool, held where they fall out of the liquid body). The raggedness is fed by Eq. 20 at the
+particle scale: traced on the quick plate (r0 = 0.2 mm, pos, surface tension alone, no arc
+force or Marangoni force) the pool was at rest (≤ 16 mm/s) until a particle at 0.95 n0 in a
+notch became outermost and got 1.45e4 m s-2 outward in one step; within 0.03 s the largest
+speed was 0.35–0.94 m/s, the grid-scale capillary speed sqrt(σ/(ρ r0)) = 1.6 m/s. Tried and
+not kept (same 0.6-s neg case): letting the loose liquid on the body join it (moved and
+loaded) — coverage 0.02–0.05, peak 5498 K, 23 detached; letting loose liquid that does not
+touch the solid move unloaded — coverage 0.01–0.05, peak 5802 K, 29 detached (holding it is
+what keeps the surface together); θ_i of Eq. 20 from every outermost neighbour within r_e
+(chord-weighted curvature) instead of the nearest — Laplace pressure of the reduced square
+drop 88.4 against 62.0 Pa, no longer consistent with δ_s*.
 
 The flow step runs on a *band*: the FLUID particles plus two shells of SOLID neighbours
 (within the flow neighbour radius 3.6 l0 of a fluid particle, and of those): the first shell
@@ -607,7 +643,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         if sfc.delta_s > 0:
             fpo = outermost_potential_force(pos, kind, g["outer"], ip, ix, model.C0, model.re_st,
                                             l0)
-            f += corrected_surface_force(fpo, g["outer"], g["cos_t"], sfc.delta_s, 0.5)
+            f += corrected_surface_force(fpo, g["outer"], g["cos_t"], sfc.delta_s, sfc.sin_min)
         f += wall_adhesion_force(pos, kind, ip, ix, model.C_wall, model.re_st, l0)
         a += f / (rho * l0 * l0)
         # tangential loads on the outermost particles [N m-1]: Marangoni force and arc shear

@@ -156,3 +156,32 @@ def test_units_and_capillary_step():
     assert capillary_time_step(7000.0, 1.5e-4, np.array([1.0, -1.8])) == pytest.approx(dt)
     assert capillary_time_step(7000.0, 0.75e-4, 1.8) == pytest.approx(dt / 2**1.5)
     assert math.isinf(capillary_time_step(1000.0, L0, 0.0))
+
+
+def test_eq20_gain_bound_sin_min():
+    """Eq. 20 with the consistent δ_s* on a particle whose F^po is the flat-lattice pull
+    C f_flat: with sin_min = 1 the force is the string tension 2σ cos θ of its two chords,
+    bounded by 2σ however sharp the corner; with sin_min = 0.5 a sharp corner gets
+    1/sin³θ (≤ 8) times that; on a weak curvature (cos θ = l0/2R, R = 20 l0) the two agree
+    to (l0/2R)²."""
+    from pool.surface_tension import (consistent_delta_s, corrected_surface_force,
+                                      flat_surface_sum, potential_coefficient)
+
+    sigma, l0 = 1.8, 1.5e-4
+    re = 3.1 * l0
+    ds = consistent_delta_s(re, l0)
+    pull = float(potential_coefficient(sigma, re, l0)) * flat_surface_sum(re, l0)
+    assert ds * pull == pytest.approx(2 * sigma, rel=1e-12)
+    cos_t = np.array([0.0, 0.3, 0.7, 0.95, 1.0, l0 / (2 * 20 * l0)])
+    f_po = np.zeros((cos_t.size, 2))
+    f_po[:, 1] = -pull                       # inward (−y) pull of a flat surface
+    outer = np.ones(cos_t.size, dtype=np.int8)
+    f1 = -corrected_surface_force(f_po, outer, cos_t, ds, 1.0)[:, 1]
+    f05 = -corrected_surface_force(f_po, outer, cos_t, ds, 0.5)[:, 1]
+    assert np.allclose(f1, 2 * sigma * cos_t, rtol=1e-12)
+    assert f1.max() <= 2 * sigma * (1 + 1e-12)
+    s = np.maximum(np.sqrt(1 - cos_t**2), 0.5)
+    assert np.allclose(f05, f1 / s**3, rtol=1e-12)
+    assert f05[3] > 7.0 * f1[3]                             # sharp corner: 8x
+    weak = cos_t[-1]
+    assert f05[-1] / f1[-1] - 1 == pytest.approx(1.5 * weak**2, rel=0.01)
