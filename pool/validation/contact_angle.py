@@ -60,7 +60,15 @@ instead of 71° after 15 capillary times), nor did removing the wall lattice's c
 (the lattice wall's force averaged along x, same S_w, a function of height only, equal to
 the x-averaged lattice force to 1e-4: at 16 × 8, 94° advancing and 67° receding for 90°
 against 94° and 65° with the lattice wall), so the pinning is not the corrugation; the
-no-slip WALL row and the stiffness of the uncorrected potential remain the suspects. The
+no-slip WALL row and the stiffness of the uncorrected potential remain the suspects.
+The wall's no-slip condition is half of it (session 5, 16 × 8, 15 capillary times; fit / cap):
+with a free-slip wall (wall particles left out of the implicit viscous Laplacian, a diagnostic
+patch, not an option here) the receding contact line moves — set 90° from 60°: 90.4 / 85.0°
+(no-slip 65.2 / 65.9°), 60° from 30°: 55.6 / 53.2° (30.9 / 28.5°), 120° from 90°: 128.1 /
+124.6° (101.0 / 104.9°) — but the advancing one is pinned instead: 90° from 120°: 99.9 /
+95.4° (no-slip 94.2 / 88.2°), 60° from 90°: 83.3 / 76.9° (67.8 / 62.5°), 120° from 150°:
+153.9 / 143.5° (125.1 / 119.8°), the same after 45 capillary times. Neither wall condition
+gives a static angle independent of the start; a slip length between the two was not tried. The
 uncorrected potential is also noisy in this flow core: the largest particle speed stays
 ≈ σ/(ρν) (0.3–0.6 m s-1) at rest, and its interior pressure is not the Laplace pressure
 (a free square drop, L/l0 = 16: 21 σ/R; the cohesive pull of Eq. 19 on the outermost
