@@ -53,7 +53,17 @@ def run_summary(run: str, ds: xr.Dataset) -> dict:
 
 EXTRA_HEADER = ("run", "fusion_area_m2", "pool_depth_m", "pool_width_m",
                 "mean_surface_radial_velocity_m_s", "late_surface_radial_velocity_m_s",
-                "n_spatter", "late_surface_load_coverage")
+                "n_spatter", "late_surface_load_coverage", "late_skin_radial_velocity_m_s")
+
+
+def _late_finite_mean(ds: xr.Dataset, name: str) -> float:
+    """Second-half mean of a metric over its finite samples (nan before the pool forms)."""
+    if name not in ds or ds[name].size < 2:
+        return math.nan
+    c = ds[name]
+    keep = np.isfinite(c.values)
+    t = c[c.dims[0]].values
+    return second_half_mean(t[keep], c.values[keep]) if keep.any() else math.nan
 
 
 def run_extra(run: str, ds: xr.Dataset) -> dict:
@@ -65,16 +75,12 @@ def run_extra(run: str, ds: xr.Dataset) -> dict:
         v = ds["surface_radial_velocity"]
         ur = float(v.values[1:].mean())
         ul = second_half_mean(v[v.dims[0]].values, v.values)
-    cov = math.nan
-    if "surface_load_coverage" in ds and ds["surface_load_coverage"].size > 1:
-        c = ds["surface_load_coverage"]
-        keep = np.isfinite(c.values)
-        if keep.any():
-            cov = second_half_mean(c[c.dims[0]].values[keep], c.values[keep])
+    cov = _late_finite_mean(ds, "surface_load_coverage")
+    skin = _late_finite_mean(ds, "skin_radial_velocity")
     return {"run": run, "fusion_area_m2": last("fusion_area"), "pool_depth_m": last("pool_depth"),
             "pool_width_m": last("pool_width"), "mean_surface_radial_velocity_m_s": ur,
             "late_surface_radial_velocity_m_s": ul, "n_spatter": last("n_spatter"),
-            "late_surface_load_coverage": cov}
+            "late_surface_load_coverage": cov, "late_skin_radial_velocity_m_s": skin}
 
 
 def write_extra(rows: list[dict], csv_path, md_path=None) -> Path:

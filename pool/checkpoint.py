@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-FORMAT = "arcpool-pool-checkpoint/2"
+FORMAT = "arcpool-pool-checkpoint/3"
 
 
 class PoolInterrupted(RuntimeError):

@@ -15,7 +15,7 @@ Layout (CF-1.12 attributes, SI units, every variable with ``units`` and ``long_n
   ``heat_input_power`` [W m-1], ``energy_in``, ``energy_radiated``, ``energy_convected``,
   ``energy_stored``, ``energy_balance_error`` [J m-1], ``energy_balance_relative_error`` [1];
   flow mode adds ``max_speed``, ``surface_radial_velocity`` [m s-1], ``n_fluid``, ``n_spatter`` [1],
-  ``time_step`` [s] and ``surface_load_coverage`` [1].
+  ``time_step`` [s], ``surface_load_coverage`` [1] and ``skin_radial_velocity`` [m s-1].
 
 Global attributes: ``Conventions``, ``title``, ``source``, ``history``, ``mode``, ``status``
 ("completed" or "diverged: ..."), ``time_step_s``, ``conduction_time_step_limit_s``,
@@ -79,6 +79,8 @@ _MET_FLOW = {    # flow mode only (pool.weld)
     "n_fluid": ("1", "number of fluid (liquid) particles"),
     "n_spatter": ("1", "number of detached liquid particles stopped and frozen in place (spatter)"),
     "time_step": ("s", "last time step of the adaptive flow-mode step"),
+    "skin_radial_velocity": ("m s-1", "mean sign(x) u_x over the moving liquid within the top "
+                                      "3 particle layers (> 0 outward flow, < 0 inward)"),
     "surface_load_coverage": ("1", "fraction of the liquid top-surface particles that carry the "
                                    "surface loads (outermost, in the liquid body, under the arc)"),
 }

@@ -425,6 +425,35 @@ def surface_radial_velocity(pos, vel, mask, x_arc):
     return s / m if m > 0 else 0.0
 
 
+SKIN_LAYERS = 3
+"""Particle layers of the surface skin of :func:`surface_skin`: the depth over which the
+viscous-layer traction spreads a surface load (0.722 / 0.269 / 0.009, pool.viscosity)."""
+
+
+@nb.njit(cache=True)
+def surface_skin(pos, members, present, indptr, indices, l0, layers):
+    """int8 mask of the ``members`` (e.g. the moving liquid) that lie within the top
+    ``layers`` particle layers of the material: fewer than ``layers`` ``present`` particles
+    above them in their column (|Δx| < l0/2, Δy > 0) among their neighbours. The neighbour
+    list must reach ``layers`` l0 (the flow lists reach 3.6 l0)."""
+    n = pos.shape[0]
+    out = np.zeros(n, dtype=np.int8)
+    half = 0.5 * l0
+    for i in range(n):
+        if members[i] == 0:
+            continue
+        above = 0
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if present[j] == 0:
+                continue
+            if abs(pos[j, 0] - pos[i, 0]) < half and pos[j, 1] > pos[i, 1]:
+                above += 1
+        if above < layers:
+            out[i] = 1
+    return out
+
+
 # --------------------------------------------------------------------------- model
 
 BODY_MIN_LIQUID_NEIGHBOURS = 5
@@ -435,7 +464,7 @@ least 5 (its row and the 3 of the row below within 2.1 l0), so 5 is the smallest
 leaves a one-particle film out."""
 
 FLOW_METRICS = ("max_speed", "surface_radial_velocity", "n_fluid", "n_spatter", "time_step",
-                "surface_load_coverage")
+                "surface_load_coverage", "skin_radial_velocity")
 FLOW_SNAPSHOTS = ("vx", "vy", "pressure")
 
 
@@ -750,6 +779,12 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                        ("pressure", parts.pressure)):
             snaps[key].append(np.array(v, copy=True))
 
+    def skin_of(g):
+        """The moving liquid within the top SKIN_LAYERS layers of the plate (metrics)."""
+        moving_liquid = (g["moving"] == FLUID).astype(np.int8)
+        return surface_skin(parts.pos, moving_liquid, on_plate(), g["ip"], g["ix"], l0,
+                            SKIN_LAYERS)
+
     def record_metrics():
         T = temperature(h)
         f = liquid_fraction(h)
@@ -764,7 +799,8 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 float(max_fluid_speed(parts.vel, parts.kind)),
                 float(surface_radial_velocity(parts.pos, parts.vel, g["mask"], 0.0)),
                 float(np.count_nonzero(parts.kind == FLUID)), float(np.count_nonzero(spatter)),
-                dt_last[0], M.surface_load_coverage(g["mask"], g["liquid_top"]))
+                dt_last[0], M.surface_load_coverage(g["mask"], g["liquid_top"]),
+                float(surface_radial_velocity(parts.pos, parts.vel, skin_of(g), 0.0)))
         met_t.append(t)
         for key, v in zip(met_keys, vals):
             mets[key].append(v)

@@ -240,6 +240,12 @@ def test_compare_extra_table_holds_the_melted_area(coupled, tmp_path):
     assert area > 0 and area == pytest.approx(fmax.sum() * R0 * R0, rel=1e-5)
     cov = float(rows[0]["late_surface_load_coverage"])
     assert 0.0 <= cov <= 1.0
+    with xr.open_dataset(out) as ds:
+        sk = ds["skin_radial_velocity"]
+        ts = sk[sk.dims[0]].values
+        late_skin = float(sk.values[ts >= 0.5 * ts[-1]].mean())
+    assert float(rows[0]["late_skin_radial_velocity_m_s"]) == pytest.approx(late_skin, rel=1e-5,
+                                                                           abs=1e-12)
     assert (tmp_path / "e.md").read_text().startswith("| run | fusion_area_m2")
 
 
@@ -288,3 +294,29 @@ def test_projected_surface_width_partitions_the_surface():
     moved[n] = 1                                      # a moved interior particle
     S = exposed_area(S12, moved, rec, w)
     assert np.array_equal(S[:n], w[:n]) and S[n] == 0.0 and np.all(S[n + 1:] == 0.3 * l0)
+
+
+def test_surface_skin_is_the_top_three_layers():
+    """pool.weld.surface_skin on a lattice block (8 rows): the members with fewer than 3
+    particles above them in their column are the top 3 rows; the skin radial velocity then
+    averages sign(x) u_x over exactly those (outward U on top, inward below → U)."""
+    from pool.neighbors import neighbor_list
+    from pool.particles import square_lattice
+    from pool.weld import SKIN_LAYERS, surface_radial_velocity, surface_skin
+
+    l0 = 1.0e-4
+    pos = square_lattice(20, 8, l0, origin=(-10 * l0, -8 * l0))
+    ip, ix = neighbor_list(pos, 3.6 * l0)
+    ones = np.ones(len(pos), dtype=np.int8)
+    skin = surface_skin(pos, ones, ones, ip, ix, l0, SKIN_LAYERS)
+    rows = np.round((pos[:, 1] - pos[:, 1].min()) / l0).astype(int)   # 0 … 7 from the bottom
+    assert np.array_equal(skin == 1, rows >= 5)
+    vel = np.zeros_like(pos)
+    U = 0.05
+    vel[:, 0] = np.where(rows >= 5, U, -U) * np.sign(pos[:, 0])
+    assert surface_radial_velocity(pos, vel, skin, 0.0) == pytest.approx(U, rel=1e-12)
+    # a member covered by a non-present particle is still in the skin
+    present = ones.copy()
+    present[rows == 7] = 0
+    skin2 = surface_skin(pos, ones, present, ip, ix, l0, SKIN_LAYERS)
+    assert np.array_equal(skin2 == 1, rows >= 4)
