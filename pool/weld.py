@@ -169,6 +169,11 @@ touch the solid move unloaded — coverage 0.01–0.05, peak 5802 K, 29 detached
 what keeps the surface together); θ_i of Eq. 20 from every outermost neighbour within r_e
 (chord-weighted curvature) instead of the nearest — Laplace pressure of the reduced square
 drop 88.4 against 62.0 Pa, no longer consistent with δ_s*.
+Flow direction over the whole skin (``skin_radial_velocity``: the moving liquid in the top
+SKIN_LAYERS layers, where the viscous-layer traction puts the loads), default workflow, late
+half: FEM neg +5.9, pos −3.2 mm/s; Gaussian neg +8.3, pos −7.2 mm/s, the sign held in every
+0.2-s window after 0.2 s; FEM pos rerun twice (checkpoint interval 0.125 / 0.2 s): −4.3 /
+−4.4 mm/s, inward in every window over 0.4–1.0 s.
 
 The flow step runs on a *band*: the FLUID particles plus two shells of SOLID neighbours
 (within the flow neighbour radius 3.6 l0 of a fluid particle, and of those): the first shell

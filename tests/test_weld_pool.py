@@ -176,10 +176,13 @@ def test_reduced_coupled_case_gives_the_papers_trend():
     top layers (surface_forces.tangential_traction = "viscous_layer", the default) the
     0.4-s pool at r0 = 0.3 mm (41 × 15) is only about four layers deep and its positive case
     flows outward (+1.4 mm/s; width ratio neg/pos 1.08).
-    Measured (r0 = 0.2 mm, viscous_layer): mean outward surface velocity +20.0 / −3.9 mm/s,
-    fusion width 7.14 / 6.04 mm, depth 1.23 / 1.40 mm, depth/width 0.173 / 0.232, highest
-    particle 1.9 / 1.6 r0 above the plate, 0 / 1 detached particle (neg / pos), 25,173 /
-    44,136 steps. Fragile: the positive case's flow direction here is sensitive to round-off
+    Measured (session 5, r0 = 0.2 mm, viscous_layer; the session's start commit gives the same
+    numbers bit for bit): mean outward surface velocity +25.7 / −7.8 mm/s, fusion width 7.08 /
+    5.92 mm, depth 1.20 / 1.40 mm, depth/width 0.169 / 0.236 (neg / pos), 44,136 steps for pos
+    (session 4 wrote +20.0 / −3.9 mm/s, 7.14 / 6.04 mm). The late-half skin velocity (pool.weld
+    skin_radial_velocity, top three layers of the moving liquid) is +2.3 / −0.9 mm/s here and
+    keeps its sign in three reruns that differ only in the checkpoint interval (neg +6.6, +2.9,
+    +3.7; pos −7.2, −0.9, −3.6 mm/s); it is too small here to assert. Fragile: the positive case's flow direction here is sensitive to round-off
     (dropping the constant factor of the traction shares, which cancels in their
     normalisation, turned it to +15.2 mm/s; the kernel keeps the arithmetic it was measured
     with). (Earlier, r0 = 0.3 mm with the loads on the outermost particles: +14.4 /
