@@ -6,8 +6,9 @@ to Delgado-Álvarez et al. 2021) and prints
     wall_s=<float> sim_time_s=<float> steps=<int> particle_steps_per_s=<float>
 
 then ``cpu_s=<float>`` (process CPU time; on a shared machine wall_s includes waiting),
-followed by the pool figures (depth, width, depth/width, peak temperature, surface flow
-direction, energy balance) as ``key=value`` lines; ``--json`` writes them to a file.
+followed by the pool figures (depth, width, depth/width, peak temperature, surface and skin flow
+direction, surface-load coverage, energy balance) as ``key=value`` lines; ``--json`` writes
+them to a file.
 
     python benchmarks/weld_pool.py --case neg            # Table 5, dσ/dT < 0, 1.0 s
     python benchmarks/weld_pool.py --case pos --spacing 1e-4 --end-time 0.4
@@ -52,6 +53,15 @@ def pool_case(name: str, spacing: float, end_time: float, dt_max: float, shear: 
     return case
 
 
+def _late_finite(t, values) -> float:
+    """Second-half mean over the finite samples (the coverage is nan before the melt)."""
+    from pool.metrics import second_half_mean
+
+    t, v = np.asarray(t), np.asarray(values)
+    keep = np.isfinite(v)
+    return second_half_mean(t[keep], v[keep]) if keep.any() else math.nan
+
+
 def summarize(res) -> dict:
     from pool.metrics import second_half_mean
 
@@ -64,6 +74,9 @@ def summarize(res) -> dict:
         "max_temperature_K": float(m["max_temperature"][-1]),
         "surface_radial_velocity_mean_late_m_s": second_half_mean(m["time"],
                                                                   m["surface_radial_velocity"]),
+        "skin_radial_velocity_mean_late_m_s": second_half_mean(m["time"],
+                                                               m["skin_radial_velocity"]),
+        "surface_load_coverage_mean_late": _late_finite(m["time"], m["surface_load_coverage"]),
         "max_speed_m_s": float(np.max(m["max_speed"])),
         "n_fluid_final": int(m["n_fluid"][-1]), "n_spatter_final": int(m["n_spatter"][-1]),
         "energy_balance_relative_error_max": float(np.max(np.abs(m["energy_balance_relative_error"][1:]))),

@@ -69,10 +69,13 @@ def plot_temperature_field(ds: xr.Dataset, path, zoom: float | None = None):
 
 
 def plot_pool_history(ds: xr.Dataset, path):
-    """Depth/width (and fusion zone) vs time; max temperature and energy-balance error."""
+    """Depth/width (and fusion zone) vs time; max temperature and energy-balance error; for a
+    flow run also the surface flow (loaded particles and the three-layer skin, > 0 outward)
+    and the share of the liquid surface that carries the surface loads."""
     plt = _plt()
     t = ds["metric_time"].values
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    flow = "skin_radial_velocity" in ds and "surface_load_coverage" in ds
+    fig, ax = plt.subplots(1, 3 if flow else 2, figsize=(15 if flow else 10, 3.8))
     ax[0].plot(t, ds["pool_depth"].values * 1e3, label="pool depth")
     ax[0].plot(t, ds["pool_width"].values * 1e3, label="pool width")
     ax[0].plot(t, ds["fusion_depth"].values * 1e3, "--", label="fusion depth")
@@ -86,6 +89,19 @@ def plot_pool_history(ds: xr.Dataset, path):
     ax2 = ax[1].twinx()
     ax2.plot(t, ds["energy_balance_relative_error"].values, "r:", lw=1)
     ax2.set_ylabel("energy balance rel. error", color="r")
+    if flow:
+        ax[2].plot(t, ds["surface_radial_velocity"].values * 1e3, lw=0.8, color="0.6",
+                   label="loaded outermost particles")
+        ax[2].plot(t, ds["skin_radial_velocity"].values * 1e3, lw=1.2, color="C0",
+                   label="skin (top 3 layers)")
+        ax[2].axhline(0.0, color="k", lw=0.5)
+        ax[2].set_xlabel("t [s]")
+        ax[2].set_ylabel("surface sign(x)·u_x [mm/s], > 0 out")
+        ax[2].legend(fontsize=8, loc="upper left")
+        ax3 = ax[2].twinx()
+        ax3.plot(t, ds["surface_load_coverage"].values, "g:", lw=1)
+        ax3.set_ylim(0.0, 1.0)
+        ax3.set_ylabel("surface load coverage", color="g")
     fig.tight_layout()
     save_figure(fig, path)
     plt.close(fig)

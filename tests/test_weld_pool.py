@@ -158,6 +158,11 @@ def test_velocity_figure_of_a_flow_run(coupled, tmp_path):
     png = tmp_path / "velocity.png"
     assert plots_main([str(out), "--velocity", str(png)]) == 0
     assert png.stat().st_size > 10_000
+    from pool.plots import plot_pool_history
+
+    with xr.open_dataset(out) as ds:          # flow run: the surface-flow panel is drawn
+        plot_pool_history(ds, tmp_path / "history.png")
+    assert (tmp_path / "history.png").stat().st_size > 10_000
     from pool.plots import plot_velocity_field
 
     with xr.open_dataset(out) as ds:
