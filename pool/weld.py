@@ -168,7 +168,10 @@ loaded) — coverage 0.02–0.05, peak 5498 K, 23 detached; letting loose liquid
 touch the solid move unloaded — coverage 0.01–0.05, peak 5802 K, 29 detached (holding it is
 what keeps the surface together); θ_i of Eq. 20 from every outermost neighbour within r_e
 (chord-weighted curvature) instead of the nearest — Laplace pressure of the reduced square
-drop 88.4 against 62.0 Pa, no longer consistent with δ_s*.
+drop 88.4 against 62.0 Pa, no longer consistent with δ_s*; the outermost flag only below
+0.85 n0 instead of 0.97 n0 — coverage 0.16–0.18 late, no better; Eq. 20 switched on smoothly,
+scaled by (0.97 n0 − n_i)/(0.29 n0) clipped to [0, 1] (full force from the flat surface's
+0.68 n0 down) — coverage 0.09–0.13 late, outward flow +8.8 mm/s (pos −16.6 mm/s), no better.
 Flow direction over the whole skin (``skin_radial_velocity``: the moving liquid in the top
 SKIN_LAYERS layers, where the viscous-layer traction puts the loads), default workflow, late
 half: FEM neg +5.9, pos −3.2 mm/s; Gaussian neg +8.3, pos −7.2 mm/s, the sign held in every
