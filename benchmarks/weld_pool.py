@@ -53,15 +53,6 @@ def pool_case(name: str, spacing: float, end_time: float, dt_max: float, shear: 
     return case
 
 
-def _late_finite(t, values) -> float:
-    """Second-half mean over the finite samples (the coverage is nan before the melt)."""
-    from pool.metrics import second_half_mean
-
-    t, v = np.asarray(t), np.asarray(values)
-    keep = np.isfinite(v)
-    return second_half_mean(t[keep], v[keep]) if keep.any() else math.nan
-
-
 def summarize(res) -> dict:
     from pool.metrics import second_half_mean
 
@@ -76,7 +67,8 @@ def summarize(res) -> dict:
                                                                   m["surface_radial_velocity"]),
         "skin_radial_velocity_mean_late_m_s": second_half_mean(m["time"],
                                                                m["skin_radial_velocity"]),
-        "surface_load_coverage_mean_late": _late_finite(m["time"], m["surface_load_coverage"]),
+        "surface_load_coverage_mean_late": second_half_mean(m["time"],
+                                                            m["surface_load_coverage"]),
         "max_speed_m_s": float(np.max(m["max_speed"])),
         "n_fluid_final": int(m["n_fluid"][-1]), "n_spatter_final": int(m["n_spatter"][-1]),
         "energy_balance_relative_error_max": float(np.max(np.abs(m["energy_balance_relative_error"][1:]))),

@@ -10,8 +10,9 @@ energy-balance error (``summary.csv``, header fixed: :data:`HEADER`). Next to it
 ``--extra`` writes ``summary_extra.csv`` and a Markdown table with the melted (fusion) area,
 the final liquid-pool depth and width, the mean outward surface velocity over the run and
 over its second half (the developed pool; the first melt is a film that the arc shear drives
-outward whatever the sign of dσ/dT) (flow mode: > 0 outward, < 0 inward, paper §5's trend)
-and the number of spatter particles.
+outward whatever the sign of dσ/dT) (flow mode: > 0 outward, < 0 inward, paper §5's trend),
+the number of spatter particles, and the second-half means of the surface-load coverage and
+of the skin velocity (the top three layers of the moving liquid, pool.weld).
 A pool run without flow (conduction mode) has no velocity (no ``max_speed``
 metric in its pool.nc): its ``max_speed_m_s`` is written as ``nan``, not 0.
 """
@@ -22,7 +23,6 @@ import math
 from pathlib import Path
 
 import matplotlib
-import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -56,27 +56,21 @@ EXTRA_HEADER = ("run", "fusion_area_m2", "pool_depth_m", "pool_width_m",
                 "n_spatter", "late_surface_load_coverage", "late_skin_radial_velocity_m_s")
 
 
-def _late_finite_mean(ds: xr.Dataset, name: str) -> float:
-    """Second-half mean of a metric over its finite samples (nan before the pool forms)."""
-    if name not in ds or ds[name].size < 2:
-        return math.nan
-    c = ds[name]
-    keep = np.isfinite(c.values)
-    t = c[c.dims[0]].values
-    return second_half_mean(t[keep], c.values[keep]) if keep.any() else math.nan
-
-
 def run_extra(run: str, ds: xr.Dataset) -> dict:
     """Melted area [m² per unit depth of the 2-D section] and flow-trend figures of one run."""
     def last(name):
         return float(ds[name].values[-1]) if name in ds else math.nan
-    ur = ul = math.nan
+    def late(name):
+        if name not in ds or ds[name].size < 2:
+            return math.nan
+        v = ds[name]
+        return second_half_mean(v[v.dims[0]].values, v.values)
+    ur = math.nan
     if "surface_radial_velocity" in ds and ds["surface_radial_velocity"].size > 1:
-        v = ds["surface_radial_velocity"]
-        ur = float(v.values[1:].mean())
-        ul = second_half_mean(v[v.dims[0]].values, v.values)
-    cov = _late_finite_mean(ds, "surface_load_coverage")
-    skin = _late_finite_mean(ds, "skin_radial_velocity")
+        ur = float(ds["surface_radial_velocity"].values[1:].mean())
+    ul = late("surface_radial_velocity")
+    cov = late("surface_load_coverage")
+    skin = late("skin_radial_velocity")
     return {"run": run, "fusion_area_m2": last("fusion_area"), "pool_depth_m": last("pool_depth"),
             "pool_width_m": last("pool_width"), "mean_surface_radial_velocity_m_s": ur,
             "late_surface_radial_velocity_m_s": ul, "n_spatter": last("n_spatter"),

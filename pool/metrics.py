@@ -60,10 +60,12 @@ def energy_balance(e_in: float, e_rad: float, e_conv: float, e_stored: float) ->
 
 def second_half_mean(t: np.ndarray, values: np.ndarray) -> float:
     """Mean of ``values`` over the samples with t ≥ t_end/2 (the developed state of a run,
-    e.g. the weld pool's surface flow direction once the first-melt film is a pool); nan if
-    there are none."""
+    e.g. the weld pool's surface flow direction once the first-melt film is a pool), nan
+    samples left out (a metric that is undefined before the pool forms); nan if none are
+    left."""
     t = np.asarray(t)
-    v = np.asarray(values)[t >= 0.5 * t[-1]] if t.size else np.empty(0)
+    v = np.asarray(values, dtype=np.float64)[t >= 0.5 * t[-1]] if t.size else np.empty(0)
+    v = v[np.isfinite(v)]
     return float(v.mean()) if v.size else math.nan
 
 

@@ -303,23 +303,34 @@ def top_surface_among(pos, active, candidates, indptr, indices, l0):
     """:func:`top_surface_particles` evaluated only for the particles with
     ``candidates[i] != 0`` (int8; 0 elsewhere); the column above is still searched among all
     active particles, so a candidate's flag is the same as in the full evaluation."""
+    members = np.where(candidates != 0, active, np.int8(0)).astype(np.int8)
+    return top_layers(pos, members, active, indptr, indices, l0, 1)
+
+
+@nb.njit(cache=True)
+def top_layers(pos, members, present, indptr, indices, l0, layers):
+    """int8 mask of the ``members`` that lie within the top ``layers`` particle layers:
+    fewer than ``layers`` ``present`` neighbours in the column above them (|x_j − x_i| < l0/2,
+    y_j > y_i). ``layers`` = 1 is the top surface (:func:`top_surface_particles`); the
+    neighbour list must reach ``layers`` l0."""
     n = pos.shape[0]
-    top = np.zeros(n, dtype=np.int8)
+    out = np.zeros(n, dtype=np.int8)
     half = 0.5 * l0
     for i in range(n):
-        if active[i] == 0 or candidates[i] == 0:
+        if members[i] == 0:
             continue
-        covered = False
+        above = 0
         for p in range(indptr[i], indptr[i + 1]):
             j = indices[p]
-            if active[j] == 0:
+            if present[j] == 0:
                 continue
             if abs(pos[j, 0] - pos[i, 0]) < half and pos[j, 1] > pos[i, 1]:
-                covered = True
-                break
-        if not covered:
-            top[i] = 1
-    return top
+                above += 1
+                if above >= layers:
+                    break
+        if above < layers:
+            out[i] = 1
+    return out
 
 
 @nb.njit(cache=True)

@@ -245,7 +245,7 @@ from .surface_tension import (capillary_time_step, corrected_surface_force, pote
                               outermost_potential_force, surface_geometry)
 from .surface_tension_laws import make_law
 from .thermal import (arc_heat_input, conduction_pairs, flat_face_area, solid_fraction,
-                      surface_area, temperature_from_enthalpy, top_surface_among,
+                      surface_area, temperature_from_enthalpy, top_layers, top_surface_among,
                       top_surface_particles)
 from .timestep import max_fluid_speed, stable_dt
 from .viscosity import surface_traction_acceleration
@@ -434,32 +434,9 @@ def surface_radial_velocity(pos, vel, mask, x_arc):
 
 
 SKIN_LAYERS = 3
-"""Particle layers of the surface skin of :func:`surface_skin`: the depth over which the
+"""Particle layers of the surface skin (:func:`pool.thermal.top_layers` of the moving liquid,
+the ``skin_radial_velocity`` metric): the depth over which the
 viscous-layer traction spreads a surface load (0.722 / 0.269 / 0.009, pool.viscosity)."""
-
-
-@nb.njit(cache=True)
-def surface_skin(pos, members, present, indptr, indices, l0, layers):
-    """int8 mask of the ``members`` (e.g. the moving liquid) that lie within the top
-    ``layers`` particle layers of the material: fewer than ``layers`` ``present`` particles
-    above them in their column (|Δx| < l0/2, Δy > 0) among their neighbours. The neighbour
-    list must reach ``layers`` l0 (the flow lists reach 3.6 l0)."""
-    n = pos.shape[0]
-    out = np.zeros(n, dtype=np.int8)
-    half = 0.5 * l0
-    for i in range(n):
-        if members[i] == 0:
-            continue
-        above = 0
-        for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
-            if present[j] == 0:
-                continue
-            if abs(pos[j, 0] - pos[i, 0]) < half and pos[j, 1] > pos[i, 1]:
-                above += 1
-        if above < layers:
-            out[i] = 1
-    return out
 
 
 # --------------------------------------------------------------------------- model
@@ -633,8 +610,7 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
         moving = kind.copy()
         moving[held] = SOLID
         return dict(ip=ip, ix=ix, normal=normal, outer=outer, cos_t=cos_t, mask=mask, body=body,
-                    liquid_top=((receives != 0) & (kind == FLUID)).astype(np.int8),
-                    held=held, moving=moving)
+                    kind=kind, receives=receives, held=held, moving=moving)
 
     def on_plate():
         """Particles that can receive the arc: spatter has left the arc's reach and does not
@@ -790,8 +766,8 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
     def skin_of(g):
         """The moving liquid within the top SKIN_LAYERS layers of the plate (metrics)."""
         moving_liquid = (g["moving"] == FLUID).astype(np.int8)
-        return surface_skin(parts.pos, moving_liquid, on_plate(), g["ip"], g["ix"], l0,
-                            SKIN_LAYERS)
+        return top_layers(parts.pos, moving_liquid, on_plate(), g["ip"], g["ix"], l0,
+                          SKIN_LAYERS)
 
     def record_metrics():
         T = temperature(h)
@@ -807,7 +783,8 @@ def run_weld(case: PoolCase, heat_flux, out_path, progress=True, arc_load=None, 
                 float(max_fluid_speed(parts.vel, parts.kind)),
                 float(surface_radial_velocity(parts.pos, parts.vel, g["mask"], 0.0)),
                 float(np.count_nonzero(parts.kind == FLUID)), float(np.count_nonzero(spatter)),
-                dt_last[0], M.surface_load_coverage(g["mask"], g["liquid_top"]),
+                dt_last[0],
+                M.surface_load_coverage(g["mask"], (g["receives"] != 0) & (g["kind"] == FLUID)),
                 float(surface_radial_velocity(parts.pos, parts.vel, skin_of(g), 0.0)))
         met_t.append(t)
         for key, v in zip(met_keys, vals):

@@ -267,6 +267,12 @@ def test_surface_load_coverage_counts_the_loaded_share_of_the_liquid_surface():
     assert surface_load_coverage(loaded, surf) == pytest.approx(0.75)
     assert surface_load_coverage(surf, surf) == 1.0
     assert math.isnan(surface_load_coverage(loaded, np.zeros(6, dtype=np.int8)))
+    # its second-half mean (compare table, benchmark) leaves out the samples before the melt
+    from pool.metrics import second_half_mean
+
+    t = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    assert second_half_mean(t, [np.nan, np.nan, 0.2, 0.4, 0.6]) == pytest.approx(0.4)
+    assert math.isnan(second_half_mean(t, [0.1, 0.2, np.nan, np.nan, np.nan]))
 
 
 def test_projected_surface_width_partitions_the_surface():
@@ -305,18 +311,19 @@ def test_projected_surface_width_partitions_the_surface():
 
 
 def test_surface_skin_is_the_top_three_layers():
-    """pool.weld.surface_skin on a lattice block (8 rows): the members with fewer than 3
+    """pool.thermal.top_layers on a lattice block (8 rows): the members with fewer than 3
     particles above them in their column are the top 3 rows; the skin radial velocity then
     averages sign(x) u_x over exactly those (outward U on top, inward below → U)."""
     from pool.neighbors import neighbor_list
     from pool.particles import square_lattice
-    from pool.weld import SKIN_LAYERS, surface_radial_velocity, surface_skin
+    from pool.thermal import top_layers, top_surface_particles
+    from pool.weld import SKIN_LAYERS, surface_radial_velocity
 
     l0 = 1.0e-4
     pos = square_lattice(20, 8, l0, origin=(-10 * l0, -8 * l0))
     ip, ix = neighbor_list(pos, 3.6 * l0)
     ones = np.ones(len(pos), dtype=np.int8)
-    skin = surface_skin(pos, ones, ones, ip, ix, l0, SKIN_LAYERS)
+    skin = top_layers(pos, ones, ones, ip, ix, l0, SKIN_LAYERS)
     rows = np.round((pos[:, 1] - pos[:, 1].min()) / l0).astype(int)   # 0 … 7 from the bottom
     assert np.array_equal(skin == 1, rows >= 5)
     vel = np.zeros_like(pos)
@@ -326,5 +333,9 @@ def test_surface_skin_is_the_top_three_layers():
     # a member covered by a non-present particle is still in the skin
     present = ones.copy()
     present[rows == 7] = 0
-    skin2 = surface_skin(pos, ones, present, ip, ix, l0, SKIN_LAYERS)
+    skin2 = top_layers(pos, ones, present, ip, ix, l0, SKIN_LAYERS)
     assert np.array_equal(skin2 == 1, rows >= 4)
+    # one layer is the arc receivers' top surface
+    assert np.array_equal(top_layers(pos, ones, ones, ip, ix, l0, 1),
+                          top_surface_particles(pos, ones, ip, ix, l0))
+    assert np.array_equal(top_surface_particles(pos, ones, ip, ix, l0) == 1, rows == 7)
