@@ -65,6 +65,26 @@ cells; with it q_max is +35.2 % at 5 mm and +13.6 % at 10 mm, the rest within 1.
   (5 k_B/2e) J . grad T_e inside the layer and (5 k_B/2e) J T_e(edge) delivered to the anode:
   T_max -3.9 %, v_max -7.4 %, P_max -14.3 %, J_max +2.5 %, B_max unchanged, q_max +43.5 %. It
   departs from the specified LTE term (5 k_B/2e) J . grad T and closes no gap.
+* Diagnostics of session 9 (experiments only, default mesh, errors against Delgado-Alvarez et
+  al. at 5 mm / 10 mm; T_max, v_max, B_max, q_max, J_max, P_max):
+  - adiabatic spot face (no heat into the cathode through the spot; the rest of the cathode
+    at 3000 K): T_max reaches the 30 kK top of the property table under the tip (+38 / +37 %),
+    v_max +25 / +22 %, B_max -13.5 / -8.8 % (unchanged), q_max +61 / +31 %, J_max +3 / +3 %,
+    P_max +20 / +8 %. With the fixed 3000 K face the spot takes 90 W (5 mm) from the gas.
+  - ``cone_area`` spot at 5 mm: B_max +22.7 % (55.1 mT, the spot edge at 0.70 mm), but
+    T_max -27 %, v_max -30 %, J_max -25 %, P_max -33 %.
+  - the electron-enthalpy term (5 k_B/2e) J . grad T switched off everywhere (not the
+    specified model): T_max +1.2 / +1.3 %, v_max -3.9 / -2.9 %, B_max -13.4 / -9.0 %,
+    q_max +19 / +5.5 %, J_max +11 / +22 %, P_max -7.5 / -13 %; switched off only within the
+    0.1 mm layer of the cathode (5 mm): -4.1, -7.5, -13.5, +37, -1.0, -13.8 %.
+  - anode at 1809 K (iron melting point) instead of 1000 K (5 mm): q_max +33.5 % (+35.2 %),
+    the other maxima within 0.3 %.
+  So B_max is set by the spot geometry alone: no thermal change moves it, the flat disc of
+  radius r_c caps it at 40.4 mT and the cone-area spot overshoots to 55.1 mT. The jet deficit
+  (T_max, v_max, P_max) comes mainly from the electron-enthalpy sink in the first ~1 mm below
+  the tip, where the emitted electrons are heated from the 3000 K cathode to the 20 kK core
+  (there (5 k_B/2e) J . grad T is of the order of the Joule heating, ~1e12 W m-3); this is a
+  term of the specified model, and removing it moves J_max and q_max away from the reference.
 * Sensitivity to the radiation loss (experiment only, 10 mm, epsN doubled; the table's
   absorption radius is not stated by its source): q_max +18.0 -> +7.7 %, axis T at 1 mm
   14.9 -> 14.2 kK, at 5 mm 16.3 -> 15.6 kK (inside Hsu's band), but T_max -7.4 -> -10.0 %,
