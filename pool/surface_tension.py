@@ -77,6 +77,16 @@ surface layer sits one spacing inside R); with δ_s = 0.4 it is 0.22 σ/R, as th
 0.4/δ_s* = 0.24 predicts. So C from Eq. 18 is confirmed, and δ_s = 0.4 with this θ_i
 under-predicts σ by a factor 4.
 
+Why the correction acts on the outermost particles only (measured, session 9, diagnostic
+not kept): the uncorrected potential force F^po of Eq. 19 on *every* liquid particle, with
+the same C (the bare inter-particle potential model), relaxed the L/l0 = 32 Laplace drop
+to a circle (circularity 0.92) but with an interior pressure of 41.6 σ/R (r_e = 3.1 l0;
+49.4 σ/R with r_e = 2.1 l0), the surface force per length likewise (39.7 σ/R). That
+pressure is the cohesion of the flat surface (the pull of the surface layer towards the
+bulk, present at any curvature), not the Laplace jump; it would press the weld pool's
+surface layer with tens of kPa. Eq. 20's cos θ factor removes it: a flat surface gets no
+force.
+
 Each kernel is ``@njit(cache=True)``, serial, in gather form (each i writes only out[i]);
 serial because at the pool's N (≤ 1e4) thread start-up on shared cores costs more than it saves.
 """
