@@ -12,7 +12,7 @@ from pool.validation.laplace_pressure import DropParams, run_drop
 
 
 def test_square_drop_relaxes_to_laplace_pressure():
-    r = run_drop(16, DropParams(t_periods=8.0))
+    r = run_drop(16, DropParams(t_periods=8.0, avg_fraction=0.5))
     assert r["force_per_length"] == pytest.approx(r["laplace"], rel=0.05)
     assert r["p_interior"] == pytest.approx(r["laplace"], rel=0.20)
     assert r["p_interior"] > r["laplace"] * (1 - 0.05)       # offset is positive, O(l0/R)

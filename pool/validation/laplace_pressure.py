@@ -22,23 +22,36 @@ and also runs the paper's δ_s = 0.4 at the coarsest resolution. That run is not
 its row ``paper_delta_s_force_vs_predicted_ratio_n*`` checks that prediction on the force
 side (5 %), and its interior pressure is printed in the log.
 
-Resolutions: L/l0 = 32, 40, 48, 64 (l0/R = 0.055 … 0.028). Measured (session 8, geometric
-outermost test of :mod:`pool.surface_tension`): p_interior/(σ/R) = 1.052 / 1.044 / 0.983 /
-0.998, surface force per length 1.003 / 1.016 / 0.972 / 0.994, circularity 0.992 / 0.993 /
-0.990 / 0.995 (64: 151 s). The offset of the interior pressure is first order in l0/R and
-falls to 0.2 % at 64; 32 misses the 5 % target by 0.2 %, so the target holds at the three
-finer resolutions. Before session 8 (outermost flag only below 0.97 n0): 1.049 / 1.043 /
-0.972 at 32 / 40 / 48, and L/l0 = 64 failed (924 s wall): p_interior and the surface force
-fell to ≈ 0 and the circularity to 0.86. The cause, found on a contact-angle drop, was that
-dense surface particles lost their flag, which broke the Eq. 20 chain (cos θ = 0 everywhere;
-:mod:`pool.validation.contact_angle`). Earlier still, 1.063 at L/l0 = 24, which is too
-coarse for 5 %.
-Caveat (figure, left panel): p_interior(t) is not stationary. After the initial capillary
-transient it sits on a plateau ≈ 0.85–0.90 σ/R until ≈ 20 ms (L/l0 = 32, 40) or ≈ 30 ms
-(48) and then rises to ≈ 1.0–1.05 σ/R by the end (54 ms, 12 capillary times), while the
-surface force side stays at σ/R. The rows are the means over the last half of the run
-(27–54 ms), which straddles that rise for L/l0 = 48; what drives the late pressure rise
-(slow compression of the particle packing under the quasi-compressible PPE?) is not known.
+Resolutions: L/l0 = 32, 40, 48, 64 (l0/R = 0.055 … 0.028); run length 36 capillary times
+sqrt(ρR³/σ), rows averaged over the last third (24–36).
+
+Stationarity (measured, session 9, 36 capillary times, means over windows of 3 capillary
+times): p_interior is not stationary until ~20 capillary times. After the initial capillary
+transient it dips to 0.85–0.94 σ/R (3–6 capillary times), then rises, and from ~20 capillary
+times on it is flat to within the ±2–5 % scatter of the samples:
+
+=========  ===========  ===========  ===========  ===========
+window     L/l0 = 32    40           48           64
+=========  ===========  ===========  ===========  ===========
+6–9        1.043        1.038        0.960        0.977
+9–12       1.060        1.050        1.006        1.018
+18–21      1.084        1.065        1.048        1.036
+24–27      1.090        1.063        1.048        1.040
+33–36      1.087        1.059        1.058        1.043
+=========  ===========  ===========  ===========  ===========
+
+The surface force per length settles with it, at 1.024 / 1.023 / 1.025 / 1.012 σ/R. The rows
+of session 8 (12 capillary times, mean over 6–12) were therefore transient values: 1.052 /
+1.044 / 0.983 / 0.998. In the stationary window the interior pressure is 1.088 / 1.064 /
+1.052 / 1.042 σ/R: the 5 % target is met at L/l0 = 64 only. The offset is first order in
+l0/R, with slope 1.66 between 32 and 64; that line extrapolates to 0.996 σ/R at l0 → 0, so
+the model converges to the Laplace pressure at first order. The offset is that of the
+force-carrying layer: the outermost particles sit about l0/2 inside R, so
+p ≈ (force per length) · R / (R − l0/2); at L/l0 = 48 that gives 1.044 against 1.052
+measured. The packing of the interior reorganises from the initial square lattice: 13.5
+neighbours within 2.1 l0 at the end against the lattice's 12, at n = n0 with 0.988–0.995 l0²
+per particle (L/l0 = 32 / 40). The row ``p_interior_drift_in_window_n*`` compares the two
+halves of the averaging window (target 1 %).
 
 Units: SI. CLI: ``python -m pool.validation.laplace_pressure --out-dir results/validation``
 writes ``rows/laplace_pressure.csv`` and ``laplace_pressure.png``.
@@ -76,8 +89,11 @@ class DropParams:
     sigma: float = 0.07           # N m-1
     nu: float = 2.0e-4            # m2 s-1
     re_st_factor: float = 3.1     # potential r_e / l0
-    t_periods: float = 12.0       # run length in capillary times sqrt(rho R^3 / sigma)
-    avg_fraction: float = 0.5
+    # run length in capillary times sqrt(rho R^3 / sigma) and the averaging window (the last
+    # third: 24-36 capillary times). The interior pressure rises until ~20 capillary times and
+    # is stationary after that (module docstring, "Stationarity"); the drift row checks it.
+    t_periods: float = 36.0
+    avg_fraction: float = 1.0 / 3.0
     # extra FlowParams keywords. The momentum-conserving (symmetric) pressure gradient is
     # used because the Laplace pressure is a global force balance: with the flow default
     # ("corrected", Khayyer & Gotoh 2011, not antisymmetric between pairs) the interior
@@ -140,10 +156,15 @@ def run_drop(n: int, prm: DropParams = DropParams(), delta_s: float | None = Non
     hist_t = np.array(hist_t)
     hist_p = np.array(hist_p)
     win = hist_t >= (1.0 - prm.avg_fraction) * t_end
+    # the two halves of the averaging window: their difference is the drift of p_interior
+    t_mid = (1.0 - 0.5 * prm.avg_fraction) * t_end
+    early, late = win & (hist_t < t_mid), hist_t >= t_mid
     return {
         "n": n, "l0": l0, "N": state.n, "delta_s": ds,
         "delta_s_star": consistent_delta_s(re_st, l0), "R": R, "t_end": t_end, "steps": steps,
         "p_interior": float(hist_p[win].mean()), "p_std": float(hist_p[win].std()),
+        "p_interior_early": float(hist_p[early].mean()), "p_interior_late": float(hist_p[late].mean()),
+        "t_window": ((1.0 - prm.avg_fraction) * t_end, t_end),
         "laplace": prm.sigma / R, "circularity": hist_c[-1], "wall_s": wall,
         "force_per_length": float(np.array(hist_f)[win].mean()),
         "R_measured": float(np.array(hist_r)[win].mean()),
@@ -162,6 +183,11 @@ def rows_for(results, paper_run=None, target=0.05):
                                  r["laplace_measured"], r["p_interior"], target))
         rows.append(relative_row(CASE, f"surface_force_per_length_n{r['n']}", r["laplace"],
                                  r["force_per_length"], target))
+        # stationarity: the mean over the second half of the averaging window against the
+        # first half, target 1 % (the std of p_interior over the window is 3-4 %, so the
+        # half-window means are known to ~0.5 %)
+        rows.append(relative_row(CASE, f"p_interior_drift_in_window_n{r['n']}",
+                                 r["p_interior_early"], r["p_interior_late"], 0.01))
         # circularity: reference 1 (circle); reported, judged loosely (surface granularity)
         rows.append(Row(CASE, f"circularity_n{r['n']}_abs", 1.0, r["circularity"],
                         1.0 - r["circularity"], 0.2))
@@ -184,8 +210,10 @@ def plot(results, path):
 
     fig, ax = plt.subplots(1, 3, figsize=(13, 4))
     for r in results:
-        ax[0].plot(r["hist_t"] * 1e3, r["hist_p"] / r["laplace"], label=f"L/l0 = {r['n']}")
+        ax[0].plot(r["hist_t"] * 1e3, r["hist_p"] / r["laplace"], lw=0.7, label=f"L/l0 = {r['n']}")
     ax[0].axhline(1.0, color="k", lw=0.8)
+    t0, t1 = results[-1]["t_window"]
+    ax[0].axvspan(t0 * 1e3, t1 * 1e3, color="0.85", zorder=0, label="averaging window")
     ax[0].set_xlabel("t [ms]"); ax[0].set_ylabel("p_interior / (σ/R)"); ax[0].legend()
     ax[1].plot([r["l0"] * 1e3 for r in results],
                [r["p_interior"] / r["laplace"] for r in results], "o-")
