@@ -23,7 +23,8 @@ its row ``paper_delta_s_force_vs_predicted_ratio_n*`` checks that prediction on 
 side (5 %), and its interior pressure is printed in the log.
 
 Resolutions: L/l0 = 32, 40, 48, 64 (l0/R = 0.055 … 0.028); run length 36 capillary times
-sqrt(ρR³/σ), rows averaged over the last third (24–36).
+sqrt(ρR³/σ), rows averaged over the last third (24–36). The rule takes 16 min 43 s on one
+core (64: ~10 min of it).
 
 Stationarity (measured, session 9, 36 capillary times, means over windows of 3 capillary
 times): p_interior is not stationary until ~20 capillary times. After the initial capillary
