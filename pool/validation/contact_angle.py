@@ -396,6 +396,9 @@ def run_wall_drop(theta_set: float, nx: int, ny: int, prm: WallDropParams = Wall
     wall = time.perf_counter() - wall0
     hist_t = np.array(hist_t)
     win = hist_t >= (1.0 - prm.avg_fraction) * t_end
+    # the two halves of the averaging window: their difference is the drift of the angle
+    t_mid = (1.0 - 0.5 * prm.avg_fraction) * t_end
+    early, late = win & (hist_t < t_mid), hist_t >= t_mid
     hist_fit = np.array(hist_fit)
     hist_cap = np.array(hist_cap)
     ws.update_neighbors(state.pos)
@@ -408,6 +411,8 @@ def run_wall_drop(theta_set: float, nx: int, ny: int, prm: WallDropParams = Wall
         "c_wall_factor": fac, "steps": steps, "t_end": t_end, "wall_s": wall,
         "theta_fit": float(np.nanmean(hist_fit[win])),
         "theta_fit_std": float(np.nanstd(hist_fit[win])),
+        "theta_fit_early": float(np.nanmean(hist_fit[early])),
+        "theta_fit_late": float(np.nanmean(hist_fit[late])),
         "theta_cap": float(np.nanmean(hist_cap[win])),
         "max_speed_end": float(np.hypot(*state.vel[fl].T).max()),
         "capillary_speed": prm.sigma / (prm.rho * prm.nu),
@@ -426,10 +431,14 @@ def motion(r):
     return "advancing" if r["init_angle"] > r["theta_set"] else "receding"
 
 
+DRIFT_TARGET_DEG = 1.0
+
+
 def rows_for(results, target_deg=5.0, suffix=""):
-    """Two rows per run (circle fit, cap cross-check), named by the set angle and the
+    """Three rows per run (circle fit, cap cross-check, both held to 5°; drift of the fit
+    between the halves of the averaging window, held to 1°), named by the set angle and the
     contact-line motion of the relaxation (:func:`motion`), plus ``suffix`` (e.g. "_n50" for
-    the finer grid); all held to 5°."""
+    the finer grid)."""
     rows: list[Row] = []
     for r in results:
         tag = f"{int(round(r['theta_set']))}_{motion(r)}{suffix}"
@@ -437,6 +446,11 @@ def rows_for(results, target_deg=5.0, suffix=""):
                         abs(r["theta_fit"] - r["theta_set"]), target_deg))
         rows.append(Row(CASE, f"theta_cap_deg_{tag}_abs", r["theta_set"], r["theta_cap"],
                         abs(r["theta_cap"] - r["theta_set"]), target_deg))
+        # at rest? the mean fit over the second half of the averaging window against the
+        # first half, held to 1° (samples every 10 steps)
+        rows.append(Row(CASE, f"theta_fit_drift_in_window_deg_{tag}_abs", r["theta_fit_early"],
+                        r["theta_fit_late"], abs(r["theta_fit_late"] - r["theta_fit_early"]),
+                        DRIFT_TARGET_DEG))
     return rows
 
 
