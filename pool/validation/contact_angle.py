@@ -46,7 +46,12 @@ The 50 × 25 runs are the validation's second grid (rows ``*_n50``, CLI ``--fine
 (receding) and 66.8° (advancing, std 2.3°) after 60 capillary times, so the 60° angle is not
 monotone in resolution. The receding 90° drop at 50 × 25 sat at 77–80° from 10 to 60 ms and
 reached 90° only near the end (std 4.7° over the window; 91.7°, std 3.4°, after 60 capillary
-times). Particles stranded by receding lines stay on the wall (visible in the figures). Before session 8 (outermost flag only
+times). Particles stranded by receding lines stay on the wall (visible in the figures).
+Drift rows (session 9, ``theta_fit_drift_in_window_deg_*``: the mean fit over the second
+half of the averaging window against the first, 1°): 0.07–0.45° for eleven of the twelve
+runs, so those angles are at rest; the receding 90° drop at 50 × 25 moves from 83.3° to
+91.7° across its window (8.3°), so its 87.5° row is the mean of a moving line, not a static
+angle. Before session 8 (outermost flag only
 below 0.97 n0), 40 capillary times, fit: 30 × 15: 57.0 / 61.2, 88.3 / 86.4, 116.9 / 113.3°;
 40 × 20: –, 88.9 / 86.8, 117.1 / 114.5°; 50 × 25: 86.2 (cap 94.9) / 30.2, 89.6 / 87.6,
 117.5 / 114.6°; 16 × 8 (15 capillary times): 58.2 / 71.4, 86.7 / 77.7, 107.2 / 110.6°.

@@ -124,7 +124,7 @@ def run_drop(n: int, prm: DropParams = DropParams(), delta_s: float | None = Non
     t_end = prm.t_periods * t_cap
     dt_cap = 0.5 * capillary_time_step(prm.rho, l0, prm.sigma)
     t = 0.0
-    hist_t, hist_p, hist_c, hist_f, hist_r = [], [], [], [], []
+    hist_t, hist_p, hist_c, hist_f, hist_r, hist_b = [], [], [], [], [], []
     steps = 0
     wall0 = time.perf_counter()
     while t < t_end:
@@ -150,6 +150,9 @@ def run_drop(n: int, prm: DropParams = DropParams(), delta_s: float | None = Non
             # total inward surface force per unit circumference [Pa], the force side of
             # the Laplace balance (pressure side: p_interior)
             hist_f.append(float(-(f * rhat).sum() / (2 * math.pi * R)))
+            # the same total force over the circumference of the layer it acts on (mean
+            # radius r_s of the outermost particles): the pressure that balances it there
+            hist_b.append(hist_f[-1] * R / float(ro.mean()))
             # drop radius from the second moment of a disk of l0 x l0 cells:
             # <r²> = R²/2, each cell adding its own l0²/6
             hist_r.append(math.sqrt(2.0 * (float(np.mean(r * r)) + l0 * l0 / 6.0)))
@@ -168,6 +171,7 @@ def run_drop(n: int, prm: DropParams = DropParams(), delta_s: float | None = Non
         "t_window": ((1.0 - prm.avg_fraction) * t_end, t_end),
         "laplace": prm.sigma / R, "circularity": hist_c[-1], "wall_s": wall,
         "force_per_length": float(np.array(hist_f)[win].mean()),
+        "layer_balance": float(np.array(hist_b)[win].mean()),
         "R_measured": float(np.array(hist_r)[win].mean()),
         "laplace_measured": prm.sigma / float(np.array(hist_r)[win].mean()),
         "hist_t": hist_t, "hist_p": hist_p, "hist_c": np.array(hist_c), "hist_f": np.array(hist_f),
@@ -184,6 +188,10 @@ def rows_for(results, paper_run=None, target=0.05):
                                  r["laplace_measured"], r["p_interior"], target))
         rows.append(relative_row(CASE, f"surface_force_per_length_n{r['n']}", r["laplace"],
                                  r["force_per_length"], target))
+        # the pressure against the force balance of the force-carrying layer, 2 %: the
+        # first-order offset of p_interior from σ/R is that of the layer's radius
+        rows.append(relative_row(CASE, f"p_interior_vs_layer_force_balance_n{r['n']}",
+                                 r["layer_balance"], r["p_interior"], 0.02))
         # stationarity: the mean over the second half of the averaging window against the
         # first half, target 1 % (the std of p_interior over the window is 3-4 %, so the
         # half-window means are known to ~0.5 %)
