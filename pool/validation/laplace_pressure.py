@@ -47,9 +47,12 @@ of session 8 (12 capillary times, mean over 6–12) were therefore transient val
 1.052 / 1.042 σ/R: the 5 % target is met at L/l0 = 64 only. The offset is first order in
 l0/R, with slope 1.66 between 32 and 64; that line extrapolates to 0.996 σ/R at l0 → 0, so
 the model converges to the Laplace pressure at first order. The offset is that of the
-force-carrying layer: the outermost particles sit about l0/2 inside R, so
-p ≈ (force per length) · R / (R − l0/2); at L/l0 = 48 that gives 1.044 against 1.052
-measured. The packing of the interior reorganises from the initial square lattice: 13.5
+force-carrying layer: the outermost particles sit about l0/2 inside R, and the interior
+pressure balances the total surface force over the circumference of that layer (mean radius
+r_s of the outermost particles), Σ F / (2π r_s) = 1.070 / 1.060 / 1.055 / 1.034 σ/R; the
+row ``p_interior_vs_layer_force_balance_n*`` (target 2 %) holds the pressure to it: within
+1.7 / 0.3 / 0.3 / 0.7 %. So the discrete force balance closes, and what is first order in
+l0/R is where the surface sits. The packing of the interior reorganises from the initial square lattice: 13.5
 neighbours within 2.1 l0 at the end against the lattice's 12, at n = n0 with 0.988–0.995 l0²
 per particle (L/l0 = 32 / 40). The row ``p_interior_drift_in_window_n*`` compares the two
 halves of the averaging window (target 1 %).
