@@ -227,11 +227,23 @@ def plot(results, path):
     t0, t1 = results[-1]["t_window"]
     ax[0].axvspan(t0 * 1e3, t1 * 1e3, color="0.85", zorder=0, label="averaging window")
     ax[0].set_xlabel("t [ms]"); ax[0].set_ylabel("p_interior / (σ/R)"); ax[0].legend()
-    ax[1].plot([r["l0"] * 1e3 for r in results],
-               [r["p_interior"] / r["laplace"] for r in results], "o-")
+    l0s = np.array([r["l0"] for r in results])
+    pr = np.array([r["p_interior"] / r["laplace"] for r in results])
+    ax[1].plot(l0s * 1e3, pr, "o-", label="p_interior")
+    ax[1].plot(l0s * 1e3, [r["layer_balance"] / r["laplace"] for r in results], "s--", mfc="none",
+               label="ΣF / (2π r_s), outermost layer")
+    ax[1].plot(l0s * 1e3, [r["force_per_length"] / r["laplace"] for r in results], "^:",
+               label="ΣF / (2π R)")
+    if len(results) > 1:
+        # first-order fit of p_interior in l0, drawn to l0 -> 0
+        k, c0 = np.polyfit(l0s, pr, 1)
+        xx = np.array([0.0, l0s.max()])
+        ax[1].plot(xx * 1e3, c0 + k * xx, color="0.5", lw=0.8,
+                   label=f"linear fit, {c0:.3f} at l0 → 0")
     ax[1].axhline(1.0, color="k", lw=0.8)
     ax[1].axhspan(0.95, 1.05, color="g", alpha=0.15)
-    ax[1].set_xlabel("l0 [mm]"); ax[1].set_ylabel("p_interior / (σ/R)")
+    ax[1].set_xlim(left=0.0)
+    ax[1].set_xlabel("l0 [mm]"); ax[1].set_ylabel("pressure or force balance / (σ/R)"); ax[1].legend(fontsize=7)
     p = results[-1]["pos"]
     ax[2].plot(p[:, 0] * 1e3, p[:, 1] * 1e3, ".", ms=2)
     th = np.linspace(0, 2 * np.pi, 200)
