@@ -45,8 +45,9 @@ The surface force per length settles with it, at 1.024 / 1.023 / 1.025 / 1.012 �
 of session 8 (12 capillary times, mean over 6–12) were therefore transient values: 1.052 /
 1.044 / 0.983 / 0.998. In the stationary window the interior pressure is 1.088 / 1.064 /
 1.052 / 1.042 σ/R: the 5 % target is met at L/l0 = 64 only. The offset is first order in
-l0/R, with slope 1.66 between 32 and 64; that line extrapolates to 0.996 σ/R at l0 → 0, so
-the model converges to the Laplace pressure at first order. The offset is that of the
+l0/R, with slope 1.66 between 32 and 64; that line extrapolates to 0.996 σ/R at l0 → 0 (the
+least-squares line through all four, drawn in the figure: 0.992), so the model converges to
+the Laplace pressure at first order. The offset is that of the
 force-carrying layer: the outermost particles sit about l0/2 inside R, and the interior
 pressure balances the total surface force over the circumference of that layer (mean radius
 r_s of the outermost particles), Σ F / (2π r_s) = 1.070 / 1.060 / 1.055 / 1.034 σ/R; the
