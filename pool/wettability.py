@@ -177,25 +177,42 @@ def _least_squares_poly(x, y, m, quadratic, tol):
 
     The quadratic needs three distinct x (within ``tol``), the line two; with fewer it falls
     back to the line, and ``ok`` is False when not even the line is determined (points
-    stacked at one x, e.g. on a lattice row), so that no singular system is solved."""
+    stacked at one x, e.g. on a lattice row), so that no singular system is solved. Points
+    that are distinct but nearly stacked (spread ~1e-3 l0 against a mean of several l0, as
+    on a vertical stretch of surface fitted as h(s)) can still make the normal matrix
+    singular to machine precision (condition 7e30, measured in session 9 on a receding 90°
+    drop at 50 × 25 after ~60 capillary times, where np.linalg.solve raised and stopped the
+    run): a failed solve then takes the same fall-backs (quadratic → line → not determined).
+    Every solve that succeeds is the one made before, so results are unchanged."""
     distinct = _distinct_count(x, m, tol)
     if distinct < 2:
         return 0.0, 0.0, 0.0, False
     if distinct < 3:
         quadratic = False
-    k = 3 if quadratic else 2
-    a = np.zeros((k, k))
-    b = np.zeros(k)
-    p = np.empty(3)
-    for q in range(m):
-        p[0] = 1.0
-        p[1] = x[q]
-        p[2] = x[q] * x[q]
-        for u in range(k):
-            b[u] += p[u] * y[q]
-            for v in range(k):
-                a[u, v] += p[u] * p[v]
-    c = np.linalg.solve(a, b)
+    while True:
+        k = 3 if quadratic else 2
+        a = np.zeros((k, k))
+        b = np.zeros(k)
+        p = np.empty(3)
+        for q in range(m):
+            p[0] = 1.0
+            p[1] = x[q]
+            p[2] = x[q] * x[q]
+            for u in range(k):
+                b[u] += p[u] * y[q]
+                for v in range(k):
+                    a[u, v] += p[u] * p[v]
+        solved = True
+        try:
+            c = np.linalg.solve(a, b)
+        except Exception:
+            solved = False
+            c = np.zeros(k)
+        if solved:
+            break
+        if not quadratic:
+            return 0.0, 0.0, 0.0, False
+        quadratic = False
     if quadratic:
         return c[0], c[1], c[2], True
     return c[0], c[1], 0.0, True

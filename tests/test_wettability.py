@@ -7,7 +7,7 @@ import pytest
 from pool.neighbors import neighbor_list
 from pool.particles import FLUID, WALL, square_lattice
 from pool.surface_tension import potential_coefficient
-from pool.wettability import wall_adhesion_force, wall_coefficient, wall_zone
+from pool.wettability import _least_squares_poly, wall_adhesion_force, wall_coefficient, wall_zone
 
 L0 = 1.0e-4
 RE_ST = 3.1 * L0
@@ -84,3 +84,22 @@ def test_adhesion_coefficient_of_a_denser_wall_gives_young_dupre(theta):
     assert np.mean(forces) == pytest.approx(W, rel=0.03)
     ratio = wall_cut_sum(RE_ST, L0, wall_spacing=lw, wall_gap=gap) / cut_sum(RE_ST, L0)
     assert ratio > 1.5          # the denser wall: the same-lattice formula is far off
+
+
+def test_surface_fit_of_nearly_stacked_points_falls_back_to_the_line():
+    """Four outermost points above a contact particle, captured from the receding 90° drop at
+    50 × 25 (l0 = 40 µm) after ~60 capillary times, in the wall frame: a vertical stretch of
+    surface 3.6 l0 along the wall, fitted as h(s) because the points lie farther along the
+    wall than above it. They are distinct by 1e-3 l0 in s only, so the quadratic's normal
+    matrix is singular to machine precision; np.linalg.solve raised there and stopped the
+    run. The fit now falls back to the line, whose slope says what the points show: the
+    surface is vertical there (tangent within 5° of the wall normal)."""
+    s = np.array([1.4560534425058888e-4, 1.4560138957991694e-4, 1.456261755282828e-4,
+                  1.4565330316997424e-4])
+    h = np.array([1.1116950018720607e-4, 5.5755656334626456e-5, 2.8442696384078345e-5,
+                  8.330438398454846e-5])
+    P = np.vstack([np.ones(4), s, s * s]).T
+    assert np.linalg.cond(P.T @ P) > 1e25
+    c0, c1, c2, ok = _least_squares_poly(s, h, 4, True, 1e-6 * 4.0e-5)
+    assert ok and c2 == 0.0 and math.isfinite(c0)
+    assert abs(c1) > math.tan(math.radians(85.0))
