@@ -51,7 +51,11 @@ Drift rows (session 9, ``theta_fit_drift_in_window_deg_*``: the mean fit over th
 half of the averaging window against the first, 1°): 0.07–0.45° for eleven of the twelve
 runs, so those angles are at rest; the receding 90° drop at 50 × 25 moves from 83.3° to
 91.7° across its window (8.3°), so its 87.5° row is the mean of a moving line, not a static
-angle. Before session 8 (outermost flag only
+angle. Run on to 120 capillary times (outside the rule, session 9): the receding 90° drop at
+50 × 25 moves between 78° and 94° until ~60 and is at rest from ~90 on, 89.2° (std of the fit
+< 0.05° over 100–120); the advancing one comes to 90.5° (std 0.1°). That run first stopped at
+~60 capillary times with a LinAlgError in the contact-line fit (points stacked on a vertical
+stretch of surface, :func:`pool.wettability._least_squares_poly`, now a fall-back). Before session 8 (outermost flag only
 below 0.97 n0), 40 capillary times, fit: 30 × 15: 57.0 / 61.2, 88.3 / 86.4, 116.9 / 113.3°;
 40 × 20: –, 88.9 / 86.8, 117.1 / 114.5°; 50 × 25: 86.2 (cap 94.9) / 30.2, 89.6 / 87.6,
 117.5 / 114.6°; 16 × 8 (15 capillary times): 58.2 / 71.4, 86.7 / 77.7, 107.2 / 110.6°.
