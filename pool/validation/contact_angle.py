@@ -52,7 +52,7 @@ half of the averaging window against the first, 1°): 0.07–0.45° for eleven o
 runs, so those angles are at rest; the receding 90° drop at 50 × 25 moves from 83.3° to
 91.7° across its window (8.3°), so its 87.5° row is the mean of a moving line, not a static
 angle. Run on to 120 capillary times (outside the rule, session 9): the receding 90° drop at
-50 × 25 moves between 78° and 94° until ~60 and is at rest from ~90 on, 89.2° (std of the fit
+50 × 25 sits at 78° over 10–30, overshoots to 94° over 40–50 and is at rest from ~90 on, at 89.2° (std of the fit
 < 0.05° over 100–120); the advancing one comes to 90.5° (std 0.1°). That run first stopped at
 ~60 capillary times with a LinAlgError in the contact-line fit (points stacked on a vertical
 stretch of surface, :func:`pool.wettability._least_squares_poly`, now a fall-back). Before session 8 (outermost flag only
