@@ -69,6 +69,22 @@ def second_half_mean(t: np.ndarray, values: np.ndarray) -> float:
     return float(v.mean()) if v.size else math.nan
 
 
+def averaging_window(t: np.ndarray, t_end: float, fraction: float):
+    """Sample masks of a time average over the last ``fraction`` of a run ending at
+    ``t_end`` (same unit as ``t``): ``(window, first_half, second_half)``. The mean over the
+    second half against the first is the drift of a quantity that should be at rest (a
+    validation's stationarity check); where a half holds no sample, both halves are the
+    whole window (no drift measurable)."""
+    t = np.asarray(t)
+    window = t >= (1.0 - fraction) * t_end
+    t_mid = (1.0 - 0.5 * fraction) * t_end
+    first = window & (t < t_mid)
+    second = window & (t >= t_mid)
+    if not (first.any() and second.any()):
+        first = second = window
+    return window, first, second
+
+
 def surface_load_coverage(loaded: np.ndarray, liquid_surface: np.ndarray) -> float:
     """Fraction of the liquid top-surface particles (``liquid_surface`` != 0) that carry the
     surface loads (``loaded`` != 0: outermost, in the liquid body, facing the arc), [1];

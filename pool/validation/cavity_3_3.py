@@ -133,6 +133,7 @@ import numpy as np
 
 from coupling.summary import relative_row, write_rows
 from pool.buoyancy import boussinesq_acceleration
+from pool.metrics import averaging_window
 from pool.flow import FlowParams, FlowWorkspace, flow_step, neighbor_list_serial
 from pool.mps import weight
 from pool.particles import DUMMY, FLUID, WALL, Particles, square_lattice
@@ -507,14 +508,8 @@ def simulate(Ra, n=51, tau_end=0.4, avg_fraction=0.5, sample_every=10, progress=
     wall = time.perf_counter() - w0
     h = np.array(hist)
     P = np.array(prof)                               # (samples, 2, m)
-    tau_avg = (1.0 - avg_fraction) * tau_end
-    sel = h[:, 0] >= tau_avg
     # drift: the first against the second half of the averaging window
-    tau_mid = (1.0 - 0.5 * avg_fraction) * tau_end
-    prev = sel & (h[:, 0] < tau_mid)
-    late = sel & (h[:, 0] >= tau_mid)
-    if not (prev.any() and late.any()):
-        prev = late = sel
+    sel, prev, late = averaging_window(h[:, 0], tau_end, avg_fraction)
 
     def maxima(mask):
         """Maxima (and their places) of the time-averaged mid-line profiles over ``mask``;

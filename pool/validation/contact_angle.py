@@ -209,6 +209,7 @@ import numpy as np
 
 from coupling.summary import Row, write_rows
 from pool.flow import FlowParams, FlowWorkspace, flow_step
+from pool.metrics import averaging_window
 from pool.particles import DUMMY, FLUID, WALL, Particles, square_lattice
 from pool.surface_tension import (capillary_time_step, consistent_delta_s,
                                   force_to_acceleration, potential_coefficient,
@@ -404,10 +405,8 @@ def run_wall_drop(theta_set: float, nx: int, ny: int, prm: WallDropParams = Wall
             hist_cap.append(th_cap)
     wall = time.perf_counter() - wall0
     hist_t = np.array(hist_t)
-    win = hist_t >= (1.0 - prm.avg_fraction) * t_end
     # the two halves of the averaging window: their difference is the drift of the angle
-    t_mid = (1.0 - 0.5 * prm.avg_fraction) * t_end
-    early, late = win & (hist_t < t_mid), hist_t >= t_mid
+    win, early, late = averaging_window(hist_t, t_end, prm.avg_fraction)
     hist_fit = np.array(hist_fit)
     hist_cap = np.array(hist_cap)
     ws.update_neighbors(state.pos)

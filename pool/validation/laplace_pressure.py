@@ -74,6 +74,7 @@ import numpy as np
 
 from coupling.summary import relative_row, Row, write_rows
 from pool.flow import FlowParams, FlowWorkspace, flow_step
+from pool.metrics import averaging_window
 from pool.particles import FLUID, Particles, square_lattice
 from pool.surface_tension import (DELTA_S_PAPER, capillary_time_step, consistent_delta_s,
                                   force_to_acceleration, surface_density_radius,
@@ -163,10 +164,8 @@ def run_drop(n: int, prm: DropParams = DropParams(), delta_s: float | None = Non
     wall = time.perf_counter() - wall0
     hist_t = np.array(hist_t)
     hist_p = np.array(hist_p)
-    win = hist_t >= (1.0 - prm.avg_fraction) * t_end
     # the two halves of the averaging window: their difference is the drift of p_interior
-    t_mid = (1.0 - 0.5 * prm.avg_fraction) * t_end
-    early, late = win & (hist_t < t_mid), hist_t >= t_mid
+    win, early, late = averaging_window(hist_t, t_end, prm.avg_fraction)
     return {
         "n": n, "l0": l0, "N": state.n, "delta_s": ds,
         "delta_s_star": consistent_delta_s(re_st, l0), "R": R, "t_end": t_end, "steps": steps,
