@@ -202,17 +202,13 @@ def _least_squares_poly(x, y, m, quadratic, tol):
                 b[u] += p[u] * y[q]
                 for v in range(k):
                     a[u, v] += p[u] * p[v]
-        solved = True
         try:
             c = np.linalg.solve(a, b)
-        except Exception:
-            solved = False
-            c = np.zeros(k)
-        if solved:
             break
-        if not quadratic:
-            return 0.0, 0.0, 0.0, False
-        quadratic = False
+        except Exception:           # singular to machine precision: fall back
+            if not quadratic:
+                return 0.0, 0.0, 0.0, False
+            quadratic = False
     if quadratic:
         return c[0], c[1], c[2], True
     return c[0], c[1], 0.0, True
