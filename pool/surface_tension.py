@@ -48,8 +48,8 @@ particle i and other particle"). Interpretation used here (documented, tested):
    whole surface: 136 against 64 particles, 122 against 38 with cos θ ≠ 0. The square
    Laplace drop at L/l0 = 64, which used to freeze the same way, now relaxes to a circle
    with the interior pressure 4.2 % above σ/R in the stationary window (24–36 capillary
-   times; first order in l0/R, :mod:`pool.validation.laplace_pressure`). The pre-filter stays available as
-   ``surface_geometry(..., beta=0.97)``;
+   times; first order in l0/R, :mod:`pool.validation.laplace_pressure`). The pre-filter
+   stays available as ``surface_geometry(..., beta=0.97)``;
 3. θ_i is the angle at particle i between the inward normal n_i and the chord to the
    nearest outermost neighbour on each side of n_i (left/right, by the sign of
    n_i × r_ij); cos θ_i is the mean of the two sides. A particle with an outermost
@@ -76,9 +76,9 @@ surface force per unit circumference is σ/R within 1.5–4 % and the interior p
 σ/R within 15.8 / 6.7 / 4.9 % at L/l0 = 16 / 24 / 32 (first order in l0/R: the Dirichlet
 surface layer sits one spacing inside R; runs of 12 capillary times, whose last half is not
 yet stationary: in the stationary window of session 9 it is +8.8 % at L/l0 = 32 down to
-+4.2 % at 64, the surface force per length +1.2 to +2.5 %); with δ_s = 0.4 it is 0.22 σ/R, as the ratio
-0.4/δ_s* = 0.24 predicts. So C from Eq. 18 is confirmed, and δ_s = 0.4 with this θ_i
-under-predicts σ by a factor 4.
++4.2 % at 64, the surface force per length +1.2 to +2.5 %); with δ_s = 0.4 it is
+0.22 σ/R, as the ratio 0.4/δ_s* = 0.24 predicts. So C from Eq. 18 is confirmed, and
+δ_s = 0.4 with this θ_i under-predicts σ by a factor 4.
 
 Why the correction acts on the outermost particles only (measured, session 9, diagnostic
 not kept): the uncorrected potential force F^po of Eq. 19 on *every* liquid particle, with

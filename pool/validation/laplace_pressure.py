@@ -47,16 +47,17 @@ of session 8 (12 capillary times, mean over 6–12) were therefore transient val
 1.052 / 1.042 σ/R: the 5 % target is met at L/l0 = 64 only. The offset is first order in
 l0/R, with slope 1.66 between 32 and 64; that line extrapolates to 0.996 σ/R at l0 → 0 (the
 least-squares line through all four, drawn in the figure: 0.992), so the model converges to
-the Laplace pressure at first order. The offset is that of the
-force-carrying layer: the outermost particles sit about l0/2 inside R, and the interior
-pressure balances the total surface force over the circumference of that layer (mean radius
-r_s of the outermost particles), Σ F / (2π r_s) = 1.070 / 1.060 / 1.055 / 1.034 σ/R; the
-row ``p_interior_vs_layer_force_balance_n*`` (target 2 %) holds the pressure to it: within
+the Laplace pressure at first order. The offset is that of the force-carrying layer: the
+outermost particles sit about l0/2 inside R, and the interior pressure balances the total
+surface force over the circumference of that layer (mean radius r_s of the outermost
+particles), Σ F / (2π r_s) = 1.070 / 1.060 / 1.055 / 1.034 σ/R; the row
+``p_interior_vs_layer_force_balance_n*`` (target 2 %) holds the pressure to it: within
 1.7 / 0.3 / 0.3 / 0.7 %. So the discrete force balance closes, and what is first order in
-l0/R is where the surface sits. The packing of the interior reorganises from the initial square lattice: 13.5
-neighbours within 2.1 l0 at the end against the lattice's 12, at n = n0 with 0.988–0.995 l0²
-per particle (L/l0 = 32 / 40). The row ``p_interior_drift_in_window_n*`` compares the two
-halves of the averaging window (target 1 %).
+l0/R is where the surface sits. The packing of the interior reorganises from the initial
+square lattice: 13.5 neighbours within 2.1 l0 at the end against the lattice's 12, at
+n = n0 with 0.988–0.995 l0² per particle (L/l0 = 32 / 40). The row
+``p_interior_drift_in_window_n*`` compares the two halves of the averaging window
+(target 1 %).
 
 Units: SI. CLI: ``python -m pool.validation.laplace_pressure --out-dir results/validation``
 writes ``rows/laplace_pressure.csv`` and ``laplace_pressure.png``.
@@ -170,7 +171,8 @@ def run_drop(n: int, prm: DropParams = DropParams(), delta_s: float | None = Non
         "n": n, "l0": l0, "N": state.n, "delta_s": ds,
         "delta_s_star": consistent_delta_s(re_st, l0), "R": R, "t_end": t_end, "steps": steps,
         "p_interior": float(hist_p[win].mean()), "p_std": float(hist_p[win].std()),
-        "p_interior_early": float(hist_p[early].mean()), "p_interior_late": float(hist_p[late].mean()),
+        "p_interior_early": float(hist_p[early].mean()),
+        "p_interior_late": float(hist_p[late].mean()),
         "t_window": ((1.0 - prm.avg_fraction) * t_end, t_end),
         "laplace": prm.sigma / R, "circularity": hist_c[-1], "wall_s": wall,
         "force_per_length": float(np.array(hist_f)[win].mean()),
@@ -196,8 +198,8 @@ def rows_for(results, paper_run=None, target=0.05):
         rows.append(relative_row(CASE, f"p_interior_vs_layer_force_balance_n{r['n']}",
                                  r["layer_balance"], r["p_interior"], 0.02))
         # stationarity: the mean over the second half of the averaging window against the
-        # first half, target 1 % (the std of p_interior over the window is 3-4 %, so the
-        # half-window means are known to ~0.5 %)
+        # first half, target 1 % (the samples scatter by 1.8-4.5 % of the mean over the
+        # window, measured)
         rows.append(relative_row(CASE, f"p_interior_drift_in_window_n{r['n']}",
                                  r["p_interior_early"], r["p_interior_late"], 0.01))
         # circularity: reference 1 (circle); reported, judged loosely (surface granularity)
@@ -243,7 +245,9 @@ def plot(results, path):
     ax[1].axhline(1.0, color="k", lw=0.8)
     ax[1].axhspan(0.95, 1.05, color="g", alpha=0.15)
     ax[1].set_xlim(left=0.0)
-    ax[1].set_xlabel("l0 [mm]"); ax[1].set_ylabel("pressure or force balance / (σ/R)"); ax[1].legend(fontsize=7)
+    ax[1].set_xlabel("l0 [mm]")
+    ax[1].set_ylabel("pressure or force balance / (σ/R)")
+    ax[1].legend(fontsize=7)
     p = results[-1]["pos"]
     ax[2].plot(p[:, 0] * 1e3, p[:, 1] * 1e3, ".", ms=2)
     th = np.linspace(0, 2 * np.pi, 200)
