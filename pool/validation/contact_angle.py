@@ -58,7 +58,8 @@ That run first stopped at ~60 capillary times with a LinAlgError in the contact-
 (points stacked on a vertical stretch of surface, :func:`pool.wettability._least_squares_poly`,
 now a fall-back). Before session 8 (outermost flag only below 0.97 n0), 40 capillary
 times, fit: 30 × 15: 57.0 / 61.2, 88.3 / 86.4, 116.9 / 113.3°; 40 × 20: –, 88.9 / 86.8,
-117.1 / 114.5°; 50 × 25: 86.2 (cap 94.9) / 30.2, 89.6 / 87.6, 117.5 / 114.6°; 16 × 8 (15 capillary times): 58.2 / 71.4, 86.7 / 77.7, 107.2 / 110.6°.
+117.1 / 114.5°; 50 × 25: 86.2 (cap 94.9) / 30.2, 89.6 / 87.6, 117.5 / 114.6°; 16 × 8
+(15 capillary times): 58.2 / 71.4, 86.7 / 77.7, 107.2 / 110.6°.
 The 50 × 25 60° drops froze at once in non-cap shapes (std of θ 0.03–0.18°; the receding
 line never left its 30° start). Diagnosed in session 8: it was not the lattice, it was the
 flag. The advancing drop reached 64.6° at 0.035 s. As its packing disordered, the surface
