@@ -84,6 +84,17 @@ cells; with it q_max is +35.2 % at 5 mm and +13.6 % at 10 mm, the rest within 1.
     radius 1.2 mm instead of 1.6 mm: T_max -6.7, v_max -8.9, B_max -12.4, q_max +35.9,
     J_max -1.1, P_max -14.9 %; gas inlet annulus out to 8 mm instead of 5 mm: within 1.1
     points of the default. The electrode and nozzle geometry do not set them either.
+  - session 13 (default mesh, 200 A): B_max against the arc length: 38.94, 38.87, 38.73 and
+    38.46 mT at 3, 5, 7.5 and 10 mm (-1.2 % from 3 to 10 mm). B_max is a near-cathode
+    quantity, set by the spot, and the anode 3-10 mm away hardly moves it. The reference gives
+    44.9 and 42.2 mT at 5 and 10 mm (-6.0 %), and both values are above the 40.4 mT of the
+    uniform disc. Reaching 44.9 mT would take a current constricted well inside the spot: all
+    200 A within 0.89 mm (uniform), or a Gaussian of standard deviation 0.40 mm, whose axis
+    current density is 2.0e8 A m-2 = 3 J_c. The near-electrode layer on the current-carrying
+    surfaces only (spot face and anode, not the cone and rod, which carry no current):
+    5 mm -7.0, -9.3, -12.8, +35.5, -1.4, -15.5 %; 10 mm -7.3, -7.3, -7.7, +14.0, -1.6,
+    -15.2 %. That is within 0.7 points of the default, so the layer around the cone is not
+    what spreads the current.
   So B_max is set by the spot geometry alone: no thermal change moves it, the flat disc of
   radius r_c caps it at 40.4 mT and the cone-area spot overshoots to 55.1 mT. The jet deficit
   (T_max, v_max, P_max) comes mainly from the electron-enthalpy sink in the first ~1 mm below
