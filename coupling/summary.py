@@ -8,6 +8,7 @@ parallel; :func:`merge_rows` concatenates them for ``results/validation/summary.
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
 from dataclasses import dataclass
@@ -42,23 +43,19 @@ def relative_row(case: str, quantity: str, reference: float, computed: float, ta
 
 def write_csv(path: str | os.PathLike, header, rows) -> Path:
     """Write ``header`` and ``rows`` (lists of strings) to ``path`` atomically (temporary name + rename)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".part")
-    with open(tmp, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(header)
-        w.writerows(rows)
-    os.replace(tmp, path)
-    return path
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(header)
+    w.writerows(rows)
+    return write_text(path, buf.getvalue())
 
 
 def write_text(path: str | os.PathLike, text: str) -> Path:
-    """Write ``text`` to ``path`` atomically (temporary name + rename)."""
+    """Write ``text`` to ``path`` atomically (temporary name + rename), line ends as given."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
-    tmp.write_text(text)
+    tmp.write_text(text, newline="")
     os.replace(tmp, path)
     return path
 
