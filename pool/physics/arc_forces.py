@@ -232,3 +232,25 @@ def arc_sample_points(pos, mask, l0):
     """(x, y) [m] where Eq. 25 samples the arc velocity: one spacing above each masked particle."""
     idx = np.nonzero(mask)[0]
     return idx, pos[idx, 0].copy(), pos[idx, 1] + l0
+
+
+@nb.njit(cache=True)
+def csf_arc_traction_force(p_arc, tau_x, normal, delta, vol):
+    """The arc's pressure and shear as a continuum surface traction on each band particle
+    [N m-1] (§2.4 loads through the surface delta of Brackbill, Kothe & Zemach 1992):
+    F_i = (−p_i n̂_i + τ_i (I − n̂_i n̂_i)·e_x) δ_i V, with p the arc pressure [Pa] and τ the
+    anode shear stress [Pa] along +x (radially outward) read at the particle's x, n̂ the
+    outward unit normal, δ_s [m-1] and V [m²]; on a flat surface the integrals over the band
+    are ∫p dx and ∫τ dx. (N, 2)."""
+    n = delta.shape[0]
+    out = np.zeros((n, 2))
+    for i in range(n):
+        if delta[i] == 0.0:
+            continue
+        nx = normal[i, 0]
+        ny = normal[i, 1]
+        s = delta[i] * vol
+        # (I − n n)·e_x = (1 − nx², −nx ny)
+        out[i, 0] = s * (-p_arc[i] * nx + tau_x[i] * (1.0 - nx * nx))
+        out[i, 1] = s * (-p_arc[i] * ny - tau_x[i] * nx * ny)
+    return out

@@ -112,3 +112,21 @@ def marangoni_force(pos, kind, outer, normal, coef, indptr, indices, re, l0, del
         out[i, 0] = delta_m * fx
         out[i, 1] = delta_m * fy
     return out
+
+
+@nb.njit(cache=True)
+def csf_marangoni_force(grad_sigma, normal, delta, vol):
+    """Continuum Marangoni force on each band particle [N m-1]: the tangential part of the
+    surface-tension gradient, F_i = (I − n̂_i n̂_i)·∇σ_i δ_i V (Brackbill, Kothe & Zemach
+    1992, Eq. 17's ∇_s σ term). ``grad_sigma`` ∇σ [N m-2] (N, 2), ``normal`` outward unit
+    normal, ``delta`` δ_s [m-1] (pool.numerics.interface), ``vol`` V [m²]; (N, 2)."""
+    n = delta.shape[0]
+    out = np.zeros((n, 2))
+    for i in range(n):
+        if delta[i] == 0.0:
+            continue
+        gn = grad_sigma[i, 0] * normal[i, 0] + grad_sigma[i, 1] * normal[i, 1]
+        s = delta[i] * vol
+        out[i, 0] = s * (grad_sigma[i, 0] - gn * normal[i, 0])
+        out[i, 1] = s * (grad_sigma[i, 1] - gn * normal[i, 1])
+    return out

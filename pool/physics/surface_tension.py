@@ -389,3 +389,21 @@ def capillary_time_step(rho, l0, sigma, dim: int = 2) -> float:
     if sigma == 0.0:
         return math.inf
     return math.sqrt(rho * l0**3 / (2.0 * math.pi * sigma))
+
+
+@nb.njit(cache=True)
+def csf_surface_tension_force(sigma, kappa, normal, delta, vol):
+    """Continuum surface force of surface tension on each band particle [N m-1]:
+    F_i = −σ_i κ_i n̂_i δ_i V (Brackbill, Kothe & Zemach 1992, Eq. 17 with the outward normal
+    n̂ and κ = ∇·n̂ > 0 where the metal is convex, so the force points into the metal).
+    ``sigma`` σ [N m-1], ``kappa`` [m-1], ``normal`` outward unit normal, ``delta`` δ_s
+    [m-1] (pool.numerics.interface), ``vol`` V [m²]; (N, 2)."""
+    n = kappa.shape[0]
+    out = np.zeros((n, 2))
+    for i in range(n):
+        if delta[i] == 0.0:
+            continue
+        s = -sigma[i] * kappa[i] * delta[i] * vol
+        out[i, 0] = s * normal[i, 0]
+        out[i, 1] = s * normal[i, 1]
+    return out

@@ -1,0 +1,371 @@
+"""Interface geometry of the continuum surface model: colour, normal, surface delta, curvature.
+
+The continuum surface force (Brackbill, Kothe & Zemach 1992, "A continuum method for
+modeling surface tension", J. Comput. Phys. 100:335, Eqs. 13–17) replaces a force on a
+sharp surface by a volume force spread over a band of finite thickness,
+
+    f_s = σ κ n̂ δ_s + ∇_s σ δ_s        [N m-3],
+
+where the surface delta δ_s [m-1] has ∫ δ_s dn = 1 across the band, so that ∫ f_s dA over
+the band equals the line integral ∮ (σ κ n̂ + ∇_s σ) ds (2-D, per unit depth). On
+particles (Morris 2000, "Simulating surface tension with smoothed particle hydrodynamics",
+Int. J. Numer. Meth. Fluids 33:333; Adami, Hu & Adams 2010, J. Comput. Phys. 229:5011):
+
+1. **colour** c_i = Σ_j V W(|r_j − r_i|, h) / c_full over the condensed particles j
+   (liquid and solid metal, self included), W the 2-D Wendland C2 kernel of support h
+   (:func:`wendland_weight`), V = l0² the particle area and c_full the same sum in a full
+   square lattice, so c = 1 inside the metal and falls to about 0.5 on the outermost
+   particles of a flat surface. There are no gas particles: the colour of the gas is 0 by
+   construction, which is what makes the single-phase band one-sided (Eq. 1 of Morris 2000
+   with c_gas = 0);
+2. **colour gradient** ∇c_i by the first-order corrected difference
+   M_i⁻¹ Σ_j V (c_j − c_i) ∇_i W_ij, M_i = Σ_j V (r_j − r_i) ⊗ ∇_i W_ij (Bonet & Lok 1999,
+   "Variational and momentum preservation aspects of SPH formulations", Comput. Methods
+   Appl. Mech. Engrg. 180:97, Eq. 44), which stays exact for a linear colour even in the
+   one-sided neighbourhood of the outermost particles (:func:`corrected_gradient`);
+3. **outward normal** n̂ = −∇c/|∇c| and **surface delta** δ_s = |∇c| / D, where D is
+   the particle sum Σ l0 |∇c_i| over one column of a flat square-lattice surface
+   (:func:`flat_band_integral`): the colour jump the band's particles resolve. With it,
+   Σ_i V δ_i over the band of a flat surface is exactly its length; the band is every
+   condensed particle with |∇c| l0 ≥ ``band_threshold`` (:data:`BAND_THRESHOLD`; D counts
+   the same particles);
+4. **curvature** κ = ∇·n̂ (Brackbill et al. Eq. 15; positive where the metal is convex)
+   by the corrected divergence over the band neighbours that carry a normal (Morris 2000,
+   Eq. 22: only neighbours with a reliable normal enter), :func:`band_curvature`.
+
+All kernels are ``@njit(cache=True)`` pure functions over arrays: positions ``pos`` (N, 2)
+[m], an int8 mask ``condensed`` (1 for the particles that are metal), a CSR neighbour list
+``(indptr, indices)`` built with a radius ≥ h, the kernel support ``h`` [m] and the spacing
+``l0`` [m].
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+import numba as nb
+import numpy as np
+
+BAND_THRESHOLD = (0.02, 0.06)
+"""|∇c| l0 over which a particle enters the interface band (dimensionless): its delta is
+tapered smoothly from 0 at the first value to 1 at the second (:func:`band_taper`), so a
+particle crossing the band's edge changes its load continuously. On the flat square lattice
+with h = 3.1 l0 the band's rows have |∇c| l0 = 0.199, 0.105, 0.030 and the first interior row
+0.002; in a lattice jittered by ±0.1 l0 the interior noise reaches 0.03
+(tests/test_continuum_surface.py)."""
+
+SUPPORT_FACTOR = 3.1
+"""Kernel support h / l0 of the colour (the Laplacian radius of the flow step, so the flow
+step's neighbour list covers it)."""
+
+
+@nb.njit(cache=True, inline="always")
+def wendland_weight(r, h):
+    """2-D Wendland C2 kernel W(r, h) = 7/(π h²) (1 − q)⁴ (1 + 4q), q = r/h < 1 [m-2]
+    (Wendland 1995; ∫ W dA = 1)."""
+    q = r / h
+    if q >= 1.0:
+        return 0.0
+    a = 1.0 - q
+    return 7.0 / (math.pi * h * h) * a * a * a * a * (1.0 + 4.0 * q)
+
+
+@nb.njit(cache=True, inline="always")
+def wendland_slope(r, h):
+    """dW/dr of :func:`wendland_weight` [m-3]: −140/(π h³) q (1 − q)³."""
+    q = r / h
+    if q >= 1.0:
+        return 0.0
+    a = 1.0 - q
+    return -140.0 / (math.pi * h * h * h) * q * a * a * a
+
+
+@functools.lru_cache(maxsize=None)
+def full_colour_sum(h: float, l0: float) -> float:
+    """Σ_j l0² W(|r_j|, h) over a complete square lattice of spacing l0, self included
+    (dimensionless; 1 + O((l0/h)⁴)): the colour normaliser c_full."""
+    m = int(math.ceil(h / l0)) + 1
+    s = 0.0
+    for a in range(-m, m + 1):
+        for b in range(-m, m + 1):
+            r = math.hypot(a * l0, b * l0)
+            if r < h:
+                s += l0 * l0 * float(wendland_weight(r, h))
+    return s
+
+
+@nb.njit(cache=True)
+def colour(pos, condensed, indptr, indices, h, vol, c_full):
+    """Smoothed colour c_i = Σ_j V W_ij / c_full over condensed j, self included (step 1 of
+    the module docstring; dimensionless, 0 at particles that are not condensed)."""
+    n = pos.shape[0]
+    c = np.zeros(n)
+    w0 = wendland_weight(0.0, h)
+    for i in range(n):
+        if condensed[i] == 0:
+            continue
+        s = w0
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if j == i or condensed[j] == 0:
+                continue
+            dx = pos[j, 0] - pos[i, 0]
+            dy = pos[j, 1] - pos[i, 1]
+            s += wendland_weight(math.sqrt(dx * dx + dy * dy), h)
+        c[i] = vol * s / c_full
+    return c
+
+
+@nb.njit(cache=True, inline="always")
+def _correction(i, pos, use, indptr, indices, h, vol):
+    """Inverse of M_i = Σ_j V (r_j − r_i) ⊗ ∇_i W_ij over neighbours with use[j] != 0 (the
+    Bonet–Lok correction); the identity where M is nearly singular (det < 0.05)."""
+    m00 = m01 = m10 = m11 = 0.0
+    for k in range(indptr[i], indptr[i + 1]):
+        j = indices[k]
+        if j == i or use[j] == 0:
+            continue
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        r = math.sqrt(dx * dx + dy * dy)
+        if r <= 0.0 or r >= h:
+            continue
+        # ∇_i W_ij = W'(r) (r_i − r_j)/r
+        g = wendland_slope(r, h) / r
+        gx = -g * dx
+        gy = -g * dy
+        m00 += vol * dx * gx
+        m01 += vol * dx * gy
+        m10 += vol * dy * gx
+        m11 += vol * dy * gy
+    det = m00 * m11 - m01 * m10
+    if det < 0.05:
+        return 1.0, 0.0, 0.0, 1.0
+    return m11 / det, -m01 / det, -m10 / det, m00 / det
+
+
+@nb.njit(cache=True)
+def corrected_gradient(c, pos, condensed, indptr, indices, h, vol):
+    """Corrected gradient ∇c_i = M_i⁻ᵀ Σ_j V (c_j − c_i) ∇_i W_ij of a field c over condensed j
+    (step 2 of the module docstring; the colour, or σ for the Marangoni stress) [c m-1],
+    (N, 2); 0 at particles that are not condensed."""
+    n = pos.shape[0]
+    out = np.zeros((n, 2))
+    for i in range(n):
+        if condensed[i] == 0:
+            continue
+        a00, a01, a10, a11 = _correction(i, pos, condensed, indptr, indices, h, vol)
+        sx = 0.0
+        sy = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if j == i or condensed[j] == 0:
+                continue
+            dx = pos[j, 0] - pos[i, 0]
+            dy = pos[j, 1] - pos[i, 1]
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0 or r >= h:
+                continue
+            g = wendland_slope(r, h) / r
+            dc = vol * (c[j] - c[i])
+            sx += -dc * g * dx
+            sy += -dc * g * dy
+        # Σ_j V (c_j − c_i) ∇W_ij = Mᵀ ∇c  →  ∇c = M⁻ᵀ s
+        out[i, 0] = a00 * sx + a10 * sy
+        out[i, 1] = a01 * sx + a11 * sy
+    return out
+
+
+@nb.njit(cache=True, inline="always")
+def band_taper(g_l0, lo, hi):
+    """Smooth step 0 → 1 of the band membership over lo ≤ |∇c| l0 ≤ hi (cubic Hermite)."""
+    if g_l0 <= lo:
+        return 0.0
+    if g_l0 >= hi:
+        return 1.0
+    s = (g_l0 - lo) / (hi - lo)
+    return s * s * (3.0 - 2.0 * s)
+
+
+OUTER_GRADIENT = 0.1
+"""|∇c| l0 at or above which a particle is certainly at the surface (dimensionless): the
+outermost two rows of a flat square lattice have 0.199 and 0.105, interior noise of a
+lattice jittered by ±0.2 l0 stays below 0.07. The band is restricted to particles within the
+kernel support of such a particle, so interior noise far from the surface is never loaded."""
+
+
+@nb.njit(cache=True)
+def near_surface(grad_c, condensed, pos, indptr, indices, l0, radius):
+    """1 for condensed particles within ``radius`` [m] of a condensed particle with
+    |∇c| l0 ≥ :data:`OUTER_GRADIENT` (itself included), else 0 (int8)."""
+    n = pos.shape[0]
+    outer = np.zeros(n, dtype=np.int8)
+    for i in range(n):
+        if condensed[i] != 0:
+            if math.sqrt(grad_c[i, 0] ** 2 + grad_c[i, 1] ** 2) * l0 >= OUTER_GRADIENT:
+                outer[i] = 1
+    near = outer.copy()
+    r2 = radius * radius
+    for i in range(n):
+        if condensed[i] == 0 or near[i] != 0:
+            continue
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if outer[j] == 0:
+                continue
+            dx = pos[j, 0] - pos[i, 0]
+            dy = pos[j, 1] - pos[i, 1]
+            if dx * dx + dy * dy < r2:
+                near[i] = 1
+                break
+    return near
+
+
+@nb.njit(cache=True)
+def normal_and_delta(grad_c, condensed, l0, d_flat, lo, hi):
+    """Outward unit normal n̂ = −∇c/|∇c| and surface delta δ_s = taper |∇c| / D [m-1] on
+    the band (|∇c| l0 > lo; the taper of :func:`band_taper`; step 3 of the module
+    docstring). Returns (normal (N, 2), delta (N,), band int8 (N,)); zero off the band."""
+    n = grad_c.shape[0]
+    normal = np.zeros((n, 2))
+    delta = np.zeros(n)
+    band = np.zeros(n, dtype=np.int8)
+    for i in range(n):
+        if condensed[i] == 0:
+            continue
+        g = math.sqrt(grad_c[i, 0] ** 2 + grad_c[i, 1] ** 2)
+        w = band_taper(g * l0, lo, hi)
+        if w == 0.0:
+            continue
+        band[i] = 1
+        normal[i, 0] = -grad_c[i, 0] / g
+        normal[i, 1] = -grad_c[i, 1] / g
+        delta[i] = w * g / d_flat
+    return normal, delta, band
+
+
+@nb.njit(cache=True)
+def band_curvature(normal, band, pos, indptr, indices, h, vol):
+    """Curvature κ_i = ∇·n̂ [m-1] on the band (step 4 of the module docstring): the trace of
+    the corrected normal gradient M_i⁻ᵀ Σ_j V (n̂_j − n̂_i) ⊗ ∇_i W_ij over band neighbours j
+    (Morris 2000, Eq. 22); 0 off the band. Positive where the metal is convex."""
+    n = pos.shape[0]
+    kappa = np.zeros(n)
+    for i in range(n):
+        if band[i] == 0:
+            continue
+        a00, a01, a10, a11 = _correction(i, pos, band, indptr, indices, h, vol)
+        # s_ab = Σ_j V (n_j − n_i)_a (∇W)_b ; ∇n = s M⁻¹ ; div = tr
+        s00 = s01 = s10 = s11 = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if j == i or band[j] == 0:
+                continue
+            dx = pos[j, 0] - pos[i, 0]
+            dy = pos[j, 1] - pos[i, 1]
+            r = math.sqrt(dx * dx + dy * dy)
+            if r <= 0.0 or r >= h:
+                continue
+            g = wendland_slope(r, h) / r
+            gx = -g * dx
+            gy = -g * dy
+            dnx = vol * (normal[j, 0] - normal[i, 0])
+            dny = vol * (normal[j, 1] - normal[i, 1])
+            s00 += dnx * gx
+            s01 += dnx * gy
+            s10 += dny * gx
+            s11 += dny * gy
+        # ∇n = s M⁻¹ with M⁻¹ = [[a00, a01], [a10, a11]]; tr(s M⁻¹)
+        kappa[i] = s00 * a00 + s01 * a10 + s10 * a01 + s11 * a11
+    return kappa
+
+
+@nb.njit(cache=True)
+def surface_depth(pos, normal, band, indptr, indices, l0):
+    """Depth d_i [m] of band particle i below the surface along its normal: the largest
+    (r_j − r_i)·n̂_i over its band neighbours (0 for itself) plus l0/2, the half cell the
+    outermost particle owns (Eq. 12's volume convention); 0 off the band."""
+    n = pos.shape[0]
+    d = np.zeros(n)
+    for i in range(n):
+        if band[i] == 0:
+            continue
+        best = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if band[j] == 0:
+                continue
+            s = (pos[j, 0] - pos[i, 0]) * normal[i, 0] + (pos[j, 1] - pos[i, 1]) * normal[i, 1]
+            if s > best:
+                best = s
+        d[i] = best + 0.5 * l0
+    return d
+
+
+@nb.njit(cache=True)
+def curvature_at_surface(kappa, depth, band):
+    """Curvature of the surface [m-1] above each band particle: the level set through the
+    particle has κ_i, the parallel surface a distance d_i further out κ_i / (1 + κ_i d_i)
+    (parallel curves in 2-D). With it, Σ V κ_s δ_s over the band of a circle is σ κ times
+    its length, not inflated by the band lying inside it. 0 off the band; bounded at
+    |κ_s d| ≤ 1 (a curvature radius below the depth is not resolved)."""
+    n = kappa.shape[0]
+    out = np.zeros(n)
+    for i in range(n):
+        if band[i] == 0:
+            continue
+        k = kappa[i]
+        den = 1.0 + k * depth[i]
+        if den < 0.5:
+            den = 0.5
+        ks = k / den
+        if depth[i] > 0.0 and abs(ks) * depth[i] > 1.0:
+            ks = math.copysign(1.0 / depth[i], ks)
+        out[i] = ks
+    return out
+
+
+def interface_fields(pos, condensed, indptr, indices, l0, d_flat=None,
+                     support_factor=SUPPORT_FACTOR, band_threshold=BAND_THRESHOLD):
+    """Colour, outward normal, surface delta [m-1], band mask and curvature [m-1] of the
+    condensed particles (steps 1–4 of the module docstring), as a dict. ``d_flat``: the band
+    integral D [m-1 · m]; None takes :func:`flat_band_integral` for this support."""
+    h = support_factor * l0
+    vol = l0 * l0
+    if d_flat is None:
+        d_flat = flat_band_integral(support_factor, band_threshold)
+    condensed = np.ascontiguousarray(condensed, dtype=np.int8)
+    c = colour(pos, condensed, indptr, indices, h, vol, full_colour_sum(h, l0))
+    gc = corrected_gradient(c, pos, condensed, indptr, indices, h, vol)
+    near = near_surface(gc, condensed, pos, indptr, indices, l0, h)
+    normal, delta, band = normal_and_delta(gc, near, l0, d_flat, band_threshold[0],
+                                           band_threshold[1])
+    kappa = band_curvature(normal, band, pos, indptr, indices, h, vol)
+    depth = surface_depth(pos, normal, band, indptr, indices, l0)
+    return {"colour": c, "grad_colour": gc, "normal": normal, "delta": delta, "band": band,
+            "curvature": curvature_at_surface(kappa, depth, band), "depth": depth}
+
+
+@functools.lru_cache(maxsize=None)
+def flat_band_integral(support_factor: float = SUPPORT_FACTOR,
+                       band_threshold: float = BAND_THRESHOLD) -> float:
+    """D = Σ_i l0 |∇c_i| over the band particles of one column under a flat surface of the
+    cell-centred square lattice (dimensionless: the colour jump the band resolves; module
+    docstring, step 3). Computed on a patch wide enough that its centre column is a column of
+    an infinite flat surface; independent of l0."""
+    from .neighbors import neighbor_list_serial
+
+    l0 = 1.0
+    m = int(math.ceil(support_factor)) + 2
+    nx, ny = 4 * m + 1, 3 * m
+    ii, jj = np.meshgrid(np.arange(nx), np.arange(ny), indexing="xy")
+    pos = np.column_stack([(ii.ravel() - 2 * m) * l0, -(jj.ravel() + 0.5) * l0]).astype(np.float64)
+    # side and bottom edges of the patch are far from the centre column's band
+    h = support_factor * l0
+    ip, ix = neighbor_list_serial(pos, h)
+    cond = np.ones(pos.shape[0], dtype=np.int8)
+    c = colour(pos, cond, ip, ix, h, l0 * l0, full_colour_sum(h, l0))
+    gc = corrected_gradient(c, pos, cond, ip, ix, h, l0 * l0)
+    _, delta, _ = normal_and_delta(gc, cond, l0, 1.0, band_threshold[0], band_threshold[1])
+    centre = (np.abs(pos[:, 0]) < 0.5 * l0) & (pos[:, 1] > -(ny - m) * l0)
+    return float(np.sum(l0 * delta[centre]))
