@@ -217,6 +217,7 @@ $defs:
         additionalProperties: false
         description: surface tension, Marangoni force, wettability (mode flow only)
         properties:
+          model: {enum: [continuum, paper], description: "paper: the potential model of Eqs. 16-22 on the outermost particles (default); continuum: the continuum surface force on the colour-function band"}
           law: {enum: [paper_table5, linear, sahoo1988], description: "sigma(T) law"}
           sign: {enum: [-1, 1, -1.0, 1.0], description: "paper_table5: sign of dsigma/dT (-1 pure iron, +1 the paper's comparison case)"}
           sigma_m: {type: number, exclusiveMinimum: 0, description: "linear law: sigma at T_m [N m-1]"}

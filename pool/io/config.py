@@ -318,9 +318,21 @@ class FlowConfig:
                f"must be >= 0 kg m-3 s-1, got {self.mushy_constant}")
 
 
+SURFACE_MODELS = ("continuum", "paper")
+
+
 @dataclass(frozen=True)
 class SurfaceForcesConfig:
-    """Surface tension (Eqs. 16–20), Marangoni (Eqs. 21–22) and wettability of the melt.
+    """Surface tension, Marangoni force and wettability of the melt.
+
+    model: "paper" (default): the potential model of Eqs. 16–22 on the outermost particles
+    of the liquid body (the keys below from delta_s on). "continuum": the continuum surface
+    force of Brackbill, Kothe & Zemach (1992) on the interface band of a smoothed colour
+    function (pool.numerics.interface, pool.scheme.surface): surface tension σκn̂δ_s,
+    Marangoni stress (I − n̂n̂)·∇σ δ_s, arc pressure and shear as tractions through the same
+    δ_s, on every liquid particle of the band; every liquid particle moves (delta_s, delta_m
+    > 0 switch its terms on). Not the default: on the reduced weld case it ejects liquid
+    (docs/model.md, S9).
 
     law: σ(T) law (pool.physics.surface_tension_laws): "paper_table5" σ = sign·0.49e-3·T + 2.625
     (``sign`` −1: pure iron, dσ/dT < 0; +1: the paper's positive comparison case),
@@ -367,6 +379,7 @@ class SurfaceForcesConfig:
     tangential_traction: str = "viscous_layer"
     sin_min: float = 0.5
     load_particles: str = "outermost"
+    model: str = "paper"
 
     def build_law(self, melting_temperature: float):
         """The σ(T) law of this section (:mod:`pool.physics.surface_tension_laws`), shared by both pool models."""
@@ -393,6 +406,8 @@ class SurfaceForcesConfig:
         _check(self.load_particles in LOAD_PARTICLES, f"{p}.load_particles",
                f"must be one of {list(LOAD_PARTICLES)}, got {self.load_particles!r}")
         _check(0 < self.sin_min <= 1, f"{p}.sin_min", f"must be in (0, 1], got {self.sin_min}")
+        _check(self.model in SURFACE_MODELS, f"{p}.model",
+               f"must be one of {list(SURFACE_MODELS)}, got {self.model!r}")
 
 
 @dataclass(frozen=True)
@@ -506,6 +521,10 @@ class PoolCase:
         _check(self.model in MODELS, "model", f"must be one of {list(MODELS)}, got {self.model!r}")
         for name in _SECTIONS:
             getattr(self, name).validate(name)
+        _check(not (self.surface_forces.model == "continuum"
+                    and self.arc_forces.shear_model == "eq25"), "arc_forces.shear_model",
+               "'eq25' (the paper's virtual velocity) goes with surface_forces.model 'paper'; the "
+               "continuum model takes the arc shear as a traction ('traction')")
         return self
 
     @classmethod

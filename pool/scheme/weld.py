@@ -48,6 +48,7 @@ import numpy as np
 
 from ..io.config import PoolCase
 from ..numerics.guards import FlowDivergence, StepDiverged
+from ..numerics.interface import interface_fields
 from ..numerics.mps import number_density_serial
 from ..numerics.particles import DUMMY, FLUID, SOLID, Particles
 from ..numerics.projection import FlowParams, FlowWorkspace, flow_step
@@ -71,6 +72,7 @@ from ..physics.thermal import (arc_heat_input, conduction_pairs, exposed_area, f
 from ..physics.wettability import wall_adhesion_force, wall_coefficient
 from .conduction import build_plate, flux_function
 from .energy import energy_step, material_arrays, thermal_parameters
+from .surface import surface_forces
 
 
 BODY_MIN_LIQUID_NEIGHBOURS = 5
@@ -245,6 +247,8 @@ class WeldStep:
         # θ of Eq. 20 at a liquid particle next to the solid surface is taken against the
         # solid surface particle beside it, which anchors the pool's edge to the plate
         # surface; the forces then act on the liquid particles only
+        if self.case.surface_forces.model == "continuum":
+            return self._continuum_geometry(pos, kind, ip, ix, near, receives)
         kind_surf = np.where(self.material != 0, FLUID, kind).astype(np.int8)
         _, normal, outer_all, cos_t = surface_geometry(pos, kind_surf, ip, ix, model.re_n,
                                                        model.n0_n, model.re_st, evaluate=near)
@@ -270,6 +274,17 @@ class WeldStep:
         return dict(ip=ip, ix=ix, normal=normal, outer=outer, loaded=loaded, cos_t=cos_t,
                     mask=mask, body=body, near=near,
                     kind=kind, receives=receives, held=held, moving=moving)
+
+    def _continuum_geometry(self, pos, kind, ip, ix, near, receives):
+        """The band geometry of the continuum surface model (pool.scheme.surface): the plate's
+        metal, liquid and solid, is the condensed phase; the loads act on the band's liquid
+        particles (``mask``, ``loaded``), and every liquid particle moves."""
+        geo = interface_fields(pos, self.material, ip, ix, self.l0)
+        mask = ((geo["band"] != 0) & (kind == FLUID)).astype(np.int8)
+        held = np.zeros(self.n, dtype=bool)
+        return dict(ip=ip, ix=ix, normal=geo["normal"], outer=mask, loaded=mask, mask=mask,
+                    body=(kind == FLUID).astype(np.int8), near=near, kind=kind,
+                    receives=receives, held=held, moving=kind.copy(), interface=geo)
 
     def on_plate(self):
         """Particles that can receive the arc: spatter has left the arc's reach and does not
@@ -321,6 +336,8 @@ class WeldStep:
         gx, gy = model.params.gravity
         ip, ix = g["ip"], g["ix"]
         a = boussinesq_acceleration(T, kind, fl.thermal_expansion, T_m, gx, gy)
+        if sfc.model == "continuum":
+            return np.ascontiguousarray(a + self.continuum_forces(pos, kind, T, g) / (rho * l0 * l0))
         f = np.zeros((n, 2))
         if sfc.delta_s > 0:
             fpo = outermost_potential_force(pos, kind, g["outer"], ip, ix, model.C0, model.re_st,
@@ -363,12 +380,31 @@ class WeldStep:
             a += f_t / m_p
         return np.ascontiguousarray(a)
 
+    def continuum_forces(self, pos, kind, T, g):
+        """The continuum surface model's loads [N m-1] (:func:`pool.scheme.surface.
+        surface_forces`): surface tension, Marangoni stress and the arc's pressure and shear
+        (``arc_forces.pressure_scale``/``shear_scale``; shear_model "traction") on the band."""
+        model, af, sfc = self.model, self.case.arc_forces, self.case.surface_forces
+        T_m = self.matv[2]
+        sigma = np.asarray(model.law.sigma(np.maximum(T, T_m)), dtype=np.float64)
+        p_arc = tau = None
+        if model.arc is not None:
+            x = pos[:, 0]
+            p_arc = model.arc_pressure(x)
+            if model.shear_model == "traction" and af.shear_scale > 0:
+                tau = af.shear_scale * np.asarray(model.arc.shear_stress(x), dtype=np.float64)
+        return surface_forces(g["interface"], pos, kind, self.material, sigma, g["ip"], g["ix"],
+                              self.l0, p_arc=p_arc, tau_arc=tau, capillary=sfc.delta_s > 0,
+                              marangoni=sfc.delta_m > 0)
+
     def arc_pressure_terms(self, a, g):
         """The arc pressure (§2.4) as ``arc_forces.pressure_particles`` says: the Dirichlet
         pressure [Pa] of the flow step's free surface, or a traction added to ``a``.
         Returns (a, p_dir)."""
         model, parts, n = self.model, self.parts, self.n
         af = self.case.arc_forces
+        if self.case.surface_forces.model == "continuum":   # a traction in continuum_forces
+            return a, np.zeros(n)
         if af.pressure_particles == "surface":
             p_x = model.arc_pressure(parts.pos[:, 0])
         else:                                   # read on the loaded particles only
