@@ -134,6 +134,8 @@ $defs:
           radial_cell: {type: number, exclusiveMinimum: 0, description: "radial cell size out to uniform_radius [m]"}
           uniform_radius: {type: number, minimum: 0, description: "radius of the uniformly meshed pool region [m]"}
           first_depth_cell: {type: number, exclusiveMinimum: 0, description: "cell height at the top surface (geometric growth below) [m]"}
+          uniform_depth: {type: number, minimum: 0, description: "depth of the resolved zone under the top surface, cells growing by depth_growth up to radial_cell (0: geometric growth to the bottom) [m]"}
+          depth_growth: {type: number, minimum: 1, maximum: 2, description: "growth factor of the cell height in the resolved zone [1]"}
           dt_initial: {type: number, exclusiveMinimum: 0, description: "first time step [s]"}
           dt_max: {type: number, exclusiveMinimum: 0, description: "largest time step [s]"}
           rtol: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, description: "local error tolerance of the adaptive step [1]"}

@@ -37,16 +37,53 @@ def graded_points(length: float, n: int, first: float | None) -> np.ndarray:
     return pts
 
 
+def zone_points(first: float, cap: float, zone: float, growth: float) -> np.ndarray:
+    """Points from 0 to ``zone`` [m]: cells growing from ``first`` by the factor ``growth``
+    until they reach ``cap``, then of size ``cap``; a last cell shorter than half its
+    neighbour is merged into it (no sliver at the end of the zone)."""
+    if not (0 < first <= cap and growth >= 1.0 and zone > 0):
+        raise ValueError(f"zone_points: need 0 < first <= cap, growth >= 1, zone > 0, got "
+                         f"first={first}, cap={cap}, growth={growth}, zone={zone}")
+    pts, h = [0.0], first
+    while pts[-1] < zone * (1 - 1e-9):
+        pts.append(min(pts[-1] + h, zone))
+        h = min(h * growth, cap)
+    if len(pts) > 2 and zone - pts[-2] < 0.5 * (pts[-2] - pts[-3]):
+        del pts[-2]
+    return np.array(pts)
+
+
+def zoned_points(length: float, n: int, first: float, cap: float, zone: float,
+                 growth: float) -> np.ndarray:
+    """``n + 1`` points from 0 to ``length`` [m] with a resolved zone [0, ``zone``]
+    (:func:`zone_points`: cells from ``first`` growing by ``growth`` up to ``cap``); the
+    remaining cells grow geometrically from the last zone cell's size (:func:`graded_points`)
+    to ``length``. Raises ValueError when the zone takes ``n`` cells or more."""
+    if not zone < length:
+        raise ValueError(f"zoned_points: the zone {zone} m must end inside the length {length} m")
+    pts = zone_points(first, cap, zone, growth)
+    n_zone = pts.size - 1
+    if n_zone >= n:
+        raise ValueError(f"zoned_points: the resolved zone takes {n_zone} cells, {n} in all leave none beyond")
+    last = pts[-1] - pts[-2]
+    tail = zone + graded_points(length - zone, n - n_zone, min(last, (length - zone) / (n - n_zone)))
+    return np.concatenate((pts, tail[1:]))
+
+
 def plate_mesh(radius: float, thickness: float, n_radial: int, n_depth: int,
                first_radial: float | None, first_depth: float | None,
-               uniform_radius: float = 0.0) -> MeshTri:
+               uniform_radius: float = 0.0, uniform_depth: float = 0.0,
+               depth_growth: float = 1.2) -> MeshTri:
     """Triangle mesh of [0, radius] × [−thickness, 0] with the boundaries ``axis`` (first
     coordinate 0), ``rim``, ``bottom`` and ``top`` (height 0).
 
     Radially, the cells grow geometrically from ``first_radial`` at the axis; when
     ``uniform_radius`` > 0, the interval [0, uniform_radius] (where the pool is) is instead
     divided uniformly with cells of size ``first_radial`` and the rest grows geometrically
-    from there. In depth the cells grow from ``first_depth`` at the top surface.
+    from there. In depth the cells grow from ``first_depth`` at the top surface: geometrically
+    to the bottom when ``uniform_depth`` is 0, else (:func:`zoned_points`) by the factor
+    ``depth_growth`` up to the radial cell ``first_radial`` down to ``uniform_depth`` (where the
+    pool is, cells as fine as the radial ones) and geometrically from there to the bottom.
     """
     if uniform_radius > 0 and first_radial:
         n_u = max(int(round(uniform_radius / first_radial)), 1)
@@ -57,7 +94,11 @@ def plate_mesh(radius: float, thickness: float, n_radial: int, n_depth: int,
         xs = np.concatenate((inner, outer[1:]))
     else:
         xs = graded_points(radius, n_radial, first_radial)
-    ys = -graded_points(thickness, n_depth, first_depth)[::-1]
+    if uniform_depth > 0 and first_depth and first_radial:
+        ys = -zoned_points(thickness, n_depth, first_depth, max(first_radial, first_depth),
+                           min(uniform_depth, 0.999 * thickness), depth_growth)[::-1]
+    else:
+        ys = -graded_points(thickness, n_depth, first_depth)[::-1]
     m = MeshTri.init_tensor(xs, ys)
     tol = 1e-9 * max(radius, thickness)
     return m.with_boundaries({

@@ -55,7 +55,8 @@ def weld_setup(case, arc_load=None):
     radius = fc.radius if axi else 0.5 * case.plate.width
     thickness = case.plate.thickness
     mesh = plate_mesh(radius, thickness, fc.n_radial, fc.n_depth, fc.radial_cell,
-                      fc.first_depth_cell, uniform_radius=min(fc.uniform_radius, radius))
+                      fc.first_depth_cell, uniform_radius=min(fc.uniform_radius, radius),
+                      uniform_depth=fc.uniform_depth, depth_growth=fc.depth_growth)
     flow_on = case.mode == "flow"
     law = case.surface_forces.build_law(mat.melting_temperature)
     scale = case.arc_forces.shear_scale

@@ -456,7 +456,10 @@ class FemConfig:
     axis). The thickness is plate.ny · plate.spacing in both. Mesh: ``n_radial`` × ``n_depth``
     cells (two triangles each), uniform cells of ``radial_cell`` out to ``uniform_radius``
     (where the pool is), geometric growth beyond; in depth geometric growth from
-    ``first_depth_cell`` at the top surface. Step control (:mod:`pool.fem.solver`):
+    ``first_depth_cell`` at the top surface, to the bottom when ``uniform_depth`` is 0, else
+    by the factor ``depth_growth`` up to ``radial_cell`` down to ``uniform_depth`` [m] (the
+    pool's depth resolved as finely as its radius) and geometrically beyond
+    (:func:`pool.fem.mesh.zoned_points`). Step control (:mod:`pool.fem.solver`):
     ``dt_initial``, ``dt_max``, ``rtol`` (local error tolerance relative to the temperature
     range and the velocity scale), ``velocity_floor`` [m s-1] (the smallest velocity scale of
     that control). ``lattice_spacing``: the regular output lattice of pool.nc. ``lorentz``
@@ -471,6 +474,8 @@ class FemConfig:
     radial_cell: float = 3.0e-4
     uniform_radius: float = 6.0e-3
     first_depth_cell: float = 8.0e-5
+    uniform_depth: float = 0.0
+    depth_growth: float = 1.2
     dt_initial: float = 1.0e-4
     dt_max: float = 5.0e-3
     rtol: float = 2.0e-2
@@ -489,6 +494,8 @@ class FemConfig:
                     "velocity_floor", "lattice_spacing", "electrical_conductivity"):
             _check(getattr(self, key) > 0, f"{p}.{key}", f"must be > 0, got {getattr(self, key)}")
         _check(self.uniform_radius >= 0, f"{p}.uniform_radius", f"must be >= 0, got {self.uniform_radius}")
+        _check(self.uniform_depth >= 0, f"{p}.uniform_depth", f"must be >= 0, got {self.uniform_depth}")
+        _check(1.0 <= self.depth_growth <= 2.0, f"{p}.depth_growth", f"must be in [1, 2], got {self.depth_growth}")
         _check(self.n_radial >= 2, f"{p}.n_radial", f"must be >= 2, got {self.n_radial}")
         _check(self.n_depth >= 2, f"{p}.n_depth", f"must be >= 2, got {self.n_depth}")
         _check(self.dt_initial <= self.dt_max, f"{p}.dt_initial", "must not exceed dt_max")
