@@ -29,8 +29,10 @@ Global attributes
     ``source`` (package and version), ``history``.
 
 :func:`write_arc_fields` writes a dataset after checking it (atomically: temporary name,
-then rename). :func:`validate_arc_fields` is what the adapter calls on a file it did not
-write; it raises :class:`ContractError` naming the first problem found.
+then rename), with the CF attributes and encoding of :mod:`coupling.cf` (``axis`` on ``r``
+and ``z``, no ``_FillValue`` on coordinates, text as character arrays).
+:func:`validate_arc_fields` is what the adapter calls on a file it did not write; it raises
+:class:`ContractError` naming the first problem found.
 """
 from __future__ import annotations
 
@@ -41,6 +43,8 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+
+from .cf import cf_annotate, cf_encoding
 
 CONTRACT = "arc-fields/1"
 
@@ -175,7 +179,7 @@ def annotate(ds: xr.Dataset) -> xr.Dataset:
             ds[c].attrs.setdefault("long_name", ln)
     ds.attrs.setdefault("Conventions", "CF-1.12")
     ds.attrs["contract"] = CONTRACT
-    return ds
+    return cf_annotate(ds)                  # axis attributes, index units (coupling.cf)
 
 
 def write_arc_fields(ds: xr.Dataset, path: str | os.PathLike) -> Path:
@@ -186,7 +190,8 @@ def write_arc_fields(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     validate_arc_fields(ds)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    encoding = {v: {"zlib": True, "complevel": 4} for v in ds.data_vars if ds[v].ndim > 0}
+    encoding = cf_encoding(ds, {v: {"zlib": True, "complevel": 4} for v in ds.data_vars
+                                if ds[v].ndim > 0})
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".part", dir=path.parent)
     os.close(fd)
     try:

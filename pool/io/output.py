@@ -28,7 +28,10 @@ Global attributes: ``Conventions``, ``title``, ``source``, ``history``, ``pool_m
 ``n_steps``, ``wall_time_s``, ``particle_spacing_m``, ``case_json`` (the full case).
 
 The file is written to ``<name>.part`` and renamed, so an interrupted run never leaves a
-file that looks complete.
+file that looks complete. :func:`write_dataset_atomic` (this file and the FEM pool's) adds the
+CF attributes and encoding of :mod:`coupling.cf`: ``axis`` on the grid coordinates ``x``
+(X) and ``y`` (Y), ``units = "1"`` on the ``particle`` index, no ``_FillValue`` on
+coordinates (``python -m coupling.cf pool.nc`` checks a file).
 """
 from __future__ import annotations
 
@@ -39,6 +42,8 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+
+from coupling.cf import cf_annotate, cf_encoding
 
 from .. import __version__
 
@@ -169,7 +174,8 @@ def write_dataset_atomic(ds: xr.Dataset, path, compressed=()) -> Path:
     write never leaves a file that looks complete; the variables ``compressed`` get zlib."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    enc = {k: {"zlib": True, "complevel": 4, "shuffle": True} for k in compressed}
+    ds = cf_annotate(ds.copy())             # CF axis attributes, index units (coupling.cf)
+    enc = cf_encoding(ds, {k: {"zlib": True, "complevel": 4, "shuffle": True} for k in compressed})
     tmp = path.with_name(path.name + ".part")
     try:
         ds.to_netcdf(tmp, engine="netcdf4", encoding=enc)
