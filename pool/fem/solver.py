@@ -48,6 +48,9 @@ _NORMAL = {"axis": 0, "rim": 0, "bottom": 1, "top": 1}
 
 
 REFACTOR_EVERY = 6   # Newton iterations between refactorisations of the energy Jacobian
+# a Jacobian factorised in an earlier Picard pass of the same step is kept while each Newton
+# iteration reduces the residual's max norm at least by this factor
+STALE_RATE = 0.25
 INTORDER = 6   # quadrature of the flow forms: order 4 left the r-weighted axis terms under-integrated (a growing mode at the axis)
 MELT_MARGIN = 2   # cells of solid around the melt that take part in the flow solve
 REGION_CACHE = 8   # melt regions whose condensed-system maps are kept
@@ -412,7 +415,11 @@ class FemPool:
             tau = tau + table.shear
         return fq * tau
 
-    def _solve_energy(self, h_guess, ux, uy, dt, coef):
+    def _solve_energy(self, h_guess, ux, uy, dt, coef, lu=None):
+        """Newton on the enthalpy; return (h, iterations, converged, LU of the last Jacobian).
+        ``lu``: a factorisation of this step's Jacobian from an earlier Picard pass (the same
+        Δt, a slightly different velocity), used until it fails to reduce the residual by
+        ``STALE_RATE`` per iteration (then refactorised, as at the start of a fresh solve)."""
         pb, law, tri = self.pb, self.law, self.tri
         a0, a1, a2 = coef
         M = tri.lumped_mass
@@ -424,7 +431,7 @@ class FemPool:
         hscale = pb.material.density * max(pb.material.cp_solid, pb.material.cp_liquid) * Tsc \
             + pb.material.latent_heat
         ev = pb.evaporation
-        lu = None
+        stale, r_prev = lu is not None, math.inf
         adv = Advection(tri, *tri.solenoidal(ux, uy)) if pb.flow else None
         # the surface losses act on the nodes with a loss weight only (zero elsewhere)
         ln, lw = self.loss_nodes, self.loss_weight[self.loss_nodes]
@@ -440,10 +447,14 @@ class FemPool:
             R = enthalpy_residual(M, h, hist, a0, dt, tri._indptr, tri._indices, Kdata, T, self.arc_load,
                                   ln, lw, loss, Adata, adv is not None)
             if not np.all(np.isfinite(R)):
-                return h, it, False
+                return h, it, False, None
             # converged when the residual, in enthalpy units (divided by M a0/Δt), is below tol
-            if np.max(np.abs(R[free] * dt / (a0 * M[free]))) <= self.nm.newton_tol * hscale:
-                return h, it - 1, True
+            r_now = np.max(np.abs(R[free] * dt / (a0 * M[free])))
+            if r_now <= self.nm.newton_tol * hscale:
+                return h, it - 1, True, lu
+            if stale and r_now > STALE_RATE * r_prev:
+                lu, stale = None, False
+            r_prev = r_now
             if lu is None or it % REFACTOR_EVERY == 0:
                 # J = K diag(dT/dh) + diag(M a0/Δt + m_loss dq/dT dT/dh) + A_adv on the mesh pattern
                 dTdh = law.dT_dh(h)
@@ -456,11 +467,12 @@ class FemPool:
                 try:
                     lu = self.jacobian_pattern.factor(data)
                 except SingularMatrix:          # singular Jacobian: a diverging iterate
-                    return h, it, False
+                    return h, it, False, None
+                stale = False
             h[free] -= lu.solve(R[free])
             if not np.all(np.isfinite(h)):
-                return h, it, False
-        return h, self.nm.newton_max, False
+                return h, it, False, None
+        return h, self.nm.newton_max, False, None
 
     def advance(self, dt: float):
         """Try one step of length ``dt`` from the current state; return (accepted, e, info)."""
@@ -473,7 +485,7 @@ class FemPool:
         x_it, h_it = x_pred.copy(), h_pred.copy()
         hscale = pb.material.density * max(pb.material.cp_solid, pb.material.cp_liquid) \
             * max(float(np.ptp(self.temperature())), 1.0) + pb.material.latent_heat
-        picard, newton_total, ok = 0, 0, True
+        picard, newton_total, ok, lu = 0, 0, True, None
         for picard in range(1, nm.picard_max + 1):
             if pb.flow:
                 T_it = self.law.temperature(h_it)
@@ -484,7 +496,7 @@ class FemPool:
                 ok = False
                 break
             ux, uy = x_new[self.node_ux], x_new[self.node_uy]
-            h_new, nit, conv = self._solve_energy(h_it, ux, uy, dt, coef)
+            h_new, nit, conv, lu = self._solve_energy(h_it, ux, uy, dt, coef, lu)
             newton_total += nit
             if not conv:
                 ok = False
