@@ -123,3 +123,19 @@ def test_flat_surface_carries_no_capillary_force():
                        marangoni=False)
     inner = np.abs(pos[:, 0]) < 20 * L0           # beyond two supports from the side edges
     assert np.abs(f[inner]).max() < 1e-9 * 1.8
+
+
+@pytest.mark.parametrize("lift", [0.2, 0.5, 1.0])
+def test_a_displaced_surface_particle_is_pulled_back(lift):
+    """Stability of the capillary term: a surface particle lifted by ``lift`` l0 above a flat
+    surface is pushed back down, and one pushed down by as much (up to half a spacing, before
+    it meets the row below) is pushed back up (the height-function curvature is convex over
+    a bump, concave over a dimple)."""
+    for sign in (1.0, -1.0) if lift <= 0.5 else (1.0,):
+        pos, kind = _layer(nx=31)
+        top = np.nonzero((np.abs(pos[:, 0]) < 1e-9) & (pos[:, 1] > -L0))[0][0]
+        pos[top, 1] += sign * lift * L0
+        geo, cond, ip, ix = _fields(pos)
+        f = surface_forces(geo, pos, kind, cond, np.full(pos.shape[0], 1.8), ip, ix, L0,
+                           marangoni=False)
+        assert sign * f[top, 1] < 0

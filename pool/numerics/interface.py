@@ -29,9 +29,13 @@ Int. J. Numer. Meth. Fluids 33:333; Adami, Hu & Adams 2010, J. Comput. Phys. 229
    Σ_i V δ_i over the band of a flat surface is exactly its length; the band is every
    condensed particle with |∇c| l0 ≥ ``band_threshold`` (:data:`BAND_THRESHOLD`; D counts
    the same particles);
-4. **curvature** κ = ∇·n̂ (Brackbill et al. Eq. 15; positive where the metal is convex)
-   by the corrected divergence over the band neighbours that carry a normal (Morris 2000,
-   Eq. 22: only neighbours with a reliable normal enter), :func:`band_curvature`.
+4. **curvature** of the surface line through the outermost particles (those with no metal
+   in the outward cone of their normal, :func:`outermost_particles`), by a weighted
+   least-squares parabola in each band particle's normal frame (a height function,
+   :func:`height_function_curvature`), positive where the metal is convex. The colour's
+   own divergence ∇·n̂ (Brackbill et al. Eq. 15) is not used: with no gas particles it sees
+   a dip where a surface particle is lifted, so its force would push the particle further
+   out (docs/model.md, S9).
 
 All kernels are ``@njit(cache=True)`` pure functions over arrays: positions ``pos`` (N, 2)
 [m], an int8 mask ``condensed`` (1 for the particles that are metal), a CSR neighbour list
@@ -245,84 +249,109 @@ def normal_and_delta(grad_c, condensed, l0, d_flat, lo, hi):
 
 
 @nb.njit(cache=True)
-def band_curvature(normal, band, pos, indptr, indices, h, vol):
-    """Curvature κ_i = ∇·n̂ [m-1] on the band (step 4 of the module docstring): the trace of
-    the corrected normal gradient M_i⁻ᵀ Σ_j V (n̂_j − n̂_i) ⊗ ∇_i W_ij over band neighbours j
-    (Morris 2000, Eq. 22); 0 off the band. Positive where the metal is convex."""
+def outermost_particles(pos, condensed, normal, band, indptr, indices, radius, cos_half):
+    """1 for band particles with no condensed neighbour within ``radius`` [m] inside the
+    outward cone of half-angle arccos(``cos_half``) around n̂_i: the particles that carry the
+    surface line of :func:`height_function_curvature` (int8)."""
+    n = pos.shape[0]
+    out = np.zeros(n, dtype=np.int8)
+    r2 = radius * radius
+    for i in range(n):
+        if band[i] == 0:
+            continue
+        free = True
+        for k in range(indptr[i], indptr[i + 1]):
+            j = indices[k]
+            if j == i or condensed[j] == 0:
+                continue
+            dx = pos[j, 0] - pos[i, 0]
+            dy = pos[j, 1] - pos[i, 1]
+            d2 = dx * dx + dy * dy
+            if d2 >= r2 or d2 == 0.0:
+                continue
+            if dx * normal[i, 0] + dy * normal[i, 1] > cos_half * math.sqrt(d2):
+                free = False
+                break
+        if free:
+            out[i] = 1
+    return out
+
+
+@nb.njit(cache=True)
+def height_function_curvature(pos, normal, band, outer, indptr, indices, h, l0):
+    """Curvature κ_i [m-1] of the surface above each band particle, positive where the metal
+    is convex: in the frame of n̂_i (tangent t̂ = (−n_y, n_x)) the outermost particles j
+    within h give points (s_j, η_j) = ((r_j − r_i)·t̂, (r_j − r_i)·n̂); a weighted
+    least-squares parabola η = a + b s + c s² (weights W(|s_j|, h)) gives the curvature of
+    the line through the outermost particles' centres, −2c/(1 + b²)^{3/2} (the height-function
+    curvature of Cummins, Francois & Kothe 2005, J. Comput. Phys. 203:225, Eq. 8, on particle
+    points), and the surface half a spacing further out (the cell the outermost particle
+    owns) has κ/(1 + κ l0/2). 0 where fewer than three points span at least 2 l0, or off the
+    band. A surface particle lifted above its neighbours sees a convex parabola and is pulled
+    back; the colour's own ∇·n̂ sees a dip there (docs/model.md)."""
     n = pos.shape[0]
     kappa = np.zeros(n)
     for i in range(n):
         if band[i] == 0:
             continue
-        a00, a01, a10, a11 = _correction(i, pos, band, indptr, indices, h, vol)
-        # s_ab = Σ_j V (n_j − n_i)_a (∇W)_b ; ∇n = s M⁻¹ ; div = tr
-        s00 = s01 = s10 = s11 = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
-            if j == i or band[j] == 0:
+        nx = normal[i, 0]
+        ny = normal[i, 1]
+        tx = -ny
+        ty = nx
+        # normal equations of the weighted fit in (1, s, s²)
+        m00 = m01 = m02 = m11 = m12 = m22 = 0.0
+        b0 = b1 = b2 = 0.0
+        npts = 0
+        smin = 1e300
+        smax = -1e300
+        for k in range(indptr[i], indptr[i + 1] + 1):
+            if k == indptr[i + 1]:
+                j = i                       # the particle itself, if outermost
+            else:
+                j = indices[k]
+                if j == i:
+                    continue
+            if outer[j] == 0:
                 continue
             dx = pos[j, 0] - pos[i, 0]
             dy = pos[j, 1] - pos[i, 1]
-            r = math.sqrt(dx * dx + dy * dy)
-            if r <= 0.0 or r >= h:
+            sj = dx * tx + dy * ty
+            ej = dx * nx + dy * ny
+            w = wendland_weight(abs(sj), h)
+            if w <= 0.0 or dx * dx + dy * dy >= h * h:
                 continue
-            g = wendland_slope(r, h) / r
-            gx = -g * dx
-            gy = -g * dy
-            dnx = vol * (normal[j, 0] - normal[i, 0])
-            dny = vol * (normal[j, 1] - normal[i, 1])
-            s00 += dnx * gx
-            s01 += dnx * gy
-            s10 += dny * gx
-            s11 += dny * gy
-        # ∇n = s M⁻¹ with M⁻¹ = [[a00, a01], [a10, a11]]; tr(s M⁻¹)
-        kappa[i] = s00 * a00 + s01 * a10 + s10 * a01 + s11 * a11
-    return kappa
-
-
-@nb.njit(cache=True)
-def surface_depth(pos, normal, band, indptr, indices, l0):
-    """Depth d_i [m] of band particle i below the surface along its normal: the largest
-    (r_j − r_i)·n̂_i over its band neighbours (0 for itself) plus l0/2, the half cell the
-    outermost particle owns (Eq. 12's volume convention); 0 off the band."""
-    n = pos.shape[0]
-    d = np.zeros(n)
-    for i in range(n):
-        if band[i] == 0:
+            npts += 1
+            smin = min(smin, sj)
+            smax = max(smax, sj)
+            s2 = sj * sj
+            m00 += w
+            m01 += w * sj
+            m02 += w * s2
+            m11 += w * s2
+            m12 += w * s2 * sj
+            m22 += w * s2 * s2
+            b0 += w * ej
+            b1 += w * ej * sj
+            b2 += w * ej * s2
+        if npts < 3 or smax - smin < 2.0 * l0:
             continue
-        best = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
-            if band[j] == 0:
-                continue
-            s = (pos[j, 0] - pos[i, 0]) * normal[i, 0] + (pos[j, 1] - pos[i, 1]) * normal[i, 1]
-            if s > best:
-                best = s
-        d[i] = best + 0.5 * l0
-    return d
-
-
-@nb.njit(cache=True)
-def curvature_at_surface(kappa, depth, band):
-    """Curvature of the surface [m-1] above each band particle: the level set through the
-    particle has κ_i, the parallel surface a distance d_i further out κ_i / (1 + κ_i d_i)
-    (parallel curves in 2-D). With it, Σ V κ_s δ_s over the band of a circle is σ κ times
-    its length, not inflated by the band lying inside it. 0 off the band; bounded at
-    |κ_s d| ≤ 1 (a curvature radius below the depth is not resolved)."""
-    n = kappa.shape[0]
-    out = np.zeros(n)
-    for i in range(n):
-        if band[i] == 0:
+        # solve the symmetric 3x3 system by Cramer's rule
+        det = (m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02)
+               + m02 * (m01 * m12 - m11 * m02))
+        if abs(det) <= 1e-12 * (m00 * m11 * m22 + 1e-300):
             continue
-        k = kappa[i]
-        den = 1.0 + k * depth[i]
+        db = (m00 * (b1 * m22 - m12 * b2) - b0 * (m01 * m22 - m12 * m02)
+              + m02 * (m01 * b2 - b1 * m02))
+        dc = (m00 * (m11 * b2 - b1 * m12) - m01 * (m01 * b2 - b1 * m02)
+              + b0 * (m01 * m12 - m11 * m02))
+        b = db / det
+        c = dc / det
+        k_line = -2.0 * c / (1.0 + b * b) ** 1.5
+        den = 1.0 + 0.5 * l0 * k_line
         if den < 0.5:
             den = 0.5
-        ks = k / den
-        if depth[i] > 0.0 and abs(ks) * depth[i] > 1.0:
-            ks = math.copysign(1.0 / depth[i], ks)
-        out[i] = ks
-    return out
+        kappa[i] = k_line / den
+    return kappa
 
 
 def interface_fields(pos, condensed, indptr, indices, l0, d_flat=None,
@@ -340,10 +369,11 @@ def interface_fields(pos, condensed, indptr, indices, l0, d_flat=None,
     near = near_surface(gc, condensed, pos, indptr, indices, l0, h)
     normal, delta, band = normal_and_delta(gc, near, l0, d_flat, band_threshold[0],
                                            band_threshold[1])
-    kappa = band_curvature(normal, band, pos, indptr, indices, h, vol)
-    depth = surface_depth(pos, normal, band, indptr, indices, l0)
+    outer = outermost_particles(pos, condensed, normal, band, indptr, indices, 2.1 * l0,
+                                math.cos(math.pi / 4))
+    kappa = height_function_curvature(pos, normal, band, outer, indptr, indices, h, l0)
     return {"colour": c, "grad_colour": gc, "normal": normal, "delta": delta, "band": band,
-            "curvature": curvature_at_surface(kappa, depth, band), "depth": depth}
+            "curvature": kappa, "outer": outer}
 
 
 @functools.lru_cache(maxsize=None)
