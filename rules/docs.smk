@@ -32,6 +32,10 @@ rule docs:
         f"{RESULTS}/logs/docs_config.log",
     benchmark:
         f"{RESULTS}/benchmarks/docs_config.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
     run:
         from coupling.docs import write_config_reference
 
@@ -49,6 +53,10 @@ rule validation_page:
         f"{RESULTS}/logs/docs_validation.log",
     benchmark:
         f"{RESULTS}/benchmarks/docs_validation.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
     shell:
         "python -m coupling.docs validation-page --summary {input} --out {output} > {log} 2>&1"
 
@@ -62,5 +70,9 @@ rule compare_page:
         f"{RESULTS}/logs/docs_compare.log",
     benchmark:
         f"{RESULTS}/benchmarks/docs_compare.tsv"
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
     shell:
         "python -m coupling.docs compare-page --summary {input} --out {output} > {log} 2>&1"

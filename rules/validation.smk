@@ -72,7 +72,8 @@ def validation_environment(case, threads):
 rule validation_case:
     output:
         rows=f"{RESULTS}/validation/rows/{{case}}.csv",
-        fig=f"{RESULTS}/validation/{{case}}.png",
+        fig=report(f"{RESULTS}/validation/{{case}}.png", category="Validation",
+                   subcategory="{case}", caption=REPORT_CAPTIONS + "/validation_case.rst"),
     wildcard_constraints:
         case="|".join(VALIDATION_CASES),
     params:
@@ -85,6 +86,9 @@ rule validation_case:
     benchmark:
         f"{RESULTS}/benchmarks/validation_{{case}}.tsv"
     threads: lambda w: VALIDATION_CASES[w.case][2]
+    resources:
+        mem_mb=2000,  # under 700 MB measured (benchmarks/validation_*.tsv max_rss)
+        runtime=60,   # the longest case took 22 min on 2 cores
     shell:
         "{params.env} python -m {params.module} --out-dir {RESULTS}/validation {params.args}"
         " > {log} 2>&1"

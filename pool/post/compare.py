@@ -47,6 +47,7 @@ from coupling.summary import markdown_table, write_csv, write_text  # noqa: E402
 from ..physics.phase import LIQUID_FRACTION_FLUID  # noqa: E402
 from ..run.measures import PROFILE_VARIABLES, comparison_measures  # noqa: E402
 from ..run.metrics import second_half_mean  # noqa: E402
+from .report_tables import csv_to_html  # noqa: E402
 
 HEADER = ("run", "arc_case", "pool_case", "pool_model", "depth_m", "width_m",
           "depth_over_width", "max_T_K", "max_speed_m_s", "energy_error",
@@ -203,6 +204,8 @@ def main(argv=None) -> int:
     ap.add_argument("--extra", default=None,
                     help="CSV with melted area and flow-trend figures (header EXTRA_HEADER)")
     ap.add_argument("--markdown", default=None, help="the same as a Markdown table")
+    ap.add_argument("--html", default=None,
+                    help="the summary table as an HTML page (the workflow report shows it)")
     a = ap.parse_args(argv)
     if len(a.runs) != len(a.pools):
         ap.error("--runs and --pools must have the same length")
@@ -211,6 +214,8 @@ def main(argv=None) -> int:
         with xr.open_dataset(p) as ds:
             datasets.append(ds.load())
     write_table([run_summary(r, ds) for r, ds in zip(a.runs, datasets)], a.table)
+    if a.html:
+        write_text(a.html, csv_to_html(a.table, "Compare table: every run of the workflow"))
     plot_fusion_lines(a.runs, datasets, a.fusion)
     plot_depth_width(a.runs, datasets, a.depth_width)
     if a.extra:
