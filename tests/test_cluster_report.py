@@ -74,6 +74,7 @@ def test_slurm_profile_validates_on_a_dry_run():
 def cluster_run(tmp_path_factory):
     """A tiny workflow (Gaussian arc; a flow-mode MPS pool and an axisymmetric FEM pool) run
     through the cluster-generic executor, then its report."""
+    pytest.importorskip("snakemake_executor_plugin_cluster_generic")
     tmp = tmp_path_factory.mktemp("cluster")
     cfg = tmp / "config.yaml"
     cfg.write_text(yaml.safe_dump({
