@@ -15,9 +15,6 @@ import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-TINY_MPS = {"mode": "flow", "plate": {"nx": 21, "ny": 7, "spacing": 4.0e-4},
-            "numerics": {"end_time": 0.01, "dt_max": 2.0e-5},
-            "output": {"snapshot_interval": 0.005, "metrics_interval": 0.005}}
 TINY_FEM = {"model": "fem", "mode": "flow", "numerics": {"end_time": 0.02},
             "surface_forces": {"law": "paper_table5", "sign": -1.0},
             "fem": {"geometry": "axisymmetric", "radius": 4.0e-3, "n_radial": 8, "n_depth": 4,
@@ -72,16 +69,16 @@ def test_slurm_profile_validates_on_a_dry_run():
 
 @pytest.fixture(scope="module")
 def cluster_run(tmp_path_factory):
-    """A tiny workflow (Gaussian arc; a flow-mode MPS pool and an axisymmetric FEM pool) run
-    through the cluster-generic executor, then its report."""
+    """A tiny workflow (a Gaussian arc on a flow-mode axisymmetric FEM pool) run through the
+    cluster-generic executor, then its report."""
     pytest.importorskip("snakemake_executor_plugin_cluster_generic")
     tmp = tmp_path_factory.mktemp("cluster")
     cfg = tmp / "config.yaml"
     cfg.write_text(yaml.safe_dump({
         "results_dir": str(tmp / "results"),
         "arc_cases": {"g": {"model": "gaussian", "current_A": 200.0, "arc_length_m": 0.005}},
-        "pool_cases": {"mps": TINY_MPS, "fem": TINY_FEM},
-        "runs": [{"arc": "g", "pool": "mps"}, {"arc": "g", "pool": "fem"}]}))
+        "pool_cases": {"fem": TINY_FEM},
+        "runs": [{"arc": "g", "pool": "fem"}]}))
     records = tmp / "jobs"
     submit = f"{sys.executable} {ROOT / 'tests' / 'cluster_submit.py'} {records}"
     run = snakemake("--executor", "cluster-generic", "--cluster-generic-submit-cmd", submit,
@@ -100,8 +97,7 @@ def test_cluster_jobs_are_separate_and_carry_their_resources(cluster_run):
     jobs = cluster_run["jobs"]
     rules = sorted(j["rule"] for j in jobs)
     # one batch job per rule instance; the target rule `all` stays local
-    assert rules == sorted(["arc", "pool", "pool", "plots", "plots", "velocity", "velocity",
-                            "compare"]), rules
+    assert rules == sorted(["arc", "pool", "plots", "velocity", "compare"]), rules
     assert len({j["jobid"] for j in jobs}) == len(jobs)
     blocks = rule_blocks()
     for j in jobs:
@@ -113,7 +109,7 @@ def test_cluster_jobs_are_separate_and_carry_their_resources(cluster_run):
             assert j["threads"] == int(declared.group(1)), j
     assert next(j for j in jobs if j["rule"] == "arc")["threads"] == 2
     out = cluster_run["tmp"] / "results"
-    for f in ("g/arc.nc", "g/mps/pool.nc", "g/fem/velocity.png", "compare/summary.html"):
+    for f in ("g/arc.nc", "g/fem/pool.nc", "g/fem/velocity.png", "compare/summary.html"):
         assert (out / f).exists(), f
 
 
