@@ -47,3 +47,26 @@ def test_plate_mesh_with_a_resolved_zone_is_a_tensor_mesh_of_the_plate():
     # the cells over the pool (first 2.5 mm) are no larger than the radial cell
     top = ys[ys >= -2.5e-3 * (1 + 1e-12)]
     assert np.max(np.diff(top)) <= 1.5 * 2.0e-4
+
+
+def test_refined_mesh_halves_every_cell_of_the_pool_region():
+    """fem_weld_sensitivity.refined_mesh by 2: the uniform radial cells, the first depth cell
+    and the zone's cells all halve (the zone keeps its depth; the growth factor is the root)."""
+    from pool.io.config import FemConfig
+    from pool.validation.fem_weld_sensitivity import refined_mesh
+
+    fc = FemConfig(n_radial=30, n_depth=22, radial_cell=2.0e-4, uniform_radius=5.0e-3,
+                   first_depth_cell=4.0e-5, uniform_depth=2.5e-3, depth_growth=1.2)
+    fine = FemConfig(**{**{k: getattr(fc, k) for k in ("uniform_radius", "uniform_depth")},
+                        **refined_mesh(fc, 2.0)})
+    assert fine.depth_growth == pytest.approx(1.2 ** 0.5)
+    meshes = [plate_mesh(9.0e-3, 6.15e-3, c.n_radial, c.n_depth, c.radial_cell, c.first_depth_cell,
+                         uniform_radius=c.uniform_radius, uniform_depth=c.uniform_depth,
+                         depth_growth=c.depth_growth) for c in (fc, fine)]
+    (xc, yc), (xf, yf) = [(np.unique(m.p[0]), -np.unique(m.p[1])[::-1]) for m in meshes]
+    assert np.sum(xf <= 5.0e-3 + 1e-12) - 1 == 2 * (np.sum(xc <= 5.0e-3 + 1e-12) - 1)
+    assert np.diff(xf)[0] == pytest.approx(0.5 * np.diff(xc)[0], rel=1e-12)
+    assert np.diff(yf)[0] == pytest.approx(0.5 * np.diff(yc)[0], rel=1e-12)
+    zc, zf = np.diff(yc[yc <= 2.5e-3 + 1e-12]), np.diff(yf[yf <= 2.5e-3 + 1e-12])
+    assert zf.max() <= 0.5 * zc.max() * (1 + 1e-9)
+    assert 2 * zc.size - 2 <= zf.size <= 2 * zc.size + 2

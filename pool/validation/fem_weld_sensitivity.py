@@ -1,12 +1,15 @@
 """Consistency of the FEM weld pool's numerics: mushy-zone constant, step tolerance, mesh.
 
 The Table 5 weld pool in the FEM model (axisymmetric, σ = −0.49e-3·T + 2.625 N m-1, the
-Gaussian 200 A / 5 mm arc, 1.0 s) at the defaults, and three variants that each change one
+Gaussian 200 A / 5 mm arc, 1.0 s) at the default mesh and step control with the Carman–Kozeny
+constant of the FEM study, ``MUSHY_CONSTANT`` (set in the case; the shared default
+``flow.mushy_constant`` is the MPS pool's), and three variants that each change one
 numerical parameter:
 
-* the Carman–Kozeny constant ``flow.mushy_constant`` × 10 (the solid held ten times harder);
+* the Carman–Kozeny constant × 10 (the solid held ten times harder);
 * the step tolerance ``fem.rtol`` halved;
-* the mesh refined by 1.5 in each direction (cells 1.5 times smaller, the same grading).
+* the mesh refined by 1.5 in each direction (:func:`refined_mesh`: cells 1.5 times smaller,
+  the same grading).
 
 Rows (section consistency): the relative change of the fusion depth, the fusion width and
 ``surface_speed_max`` (DESIGN.md §8) against the default run; target 2 % each (the FEM pool's
@@ -27,6 +30,7 @@ from arc.gaussian import GaussianArcParams, solve_gaussian_arc
 from coupling.adapter import ArcSurfaceLoad
 from coupling.contract import write_arc_fields
 from coupling.summary import relative_row, write_rows
+from pool.fem.mesh import zone_points
 from pool.fem.run import run_weld
 from pool.io.config import FemConfig, PoolCase
 from pool.physics.phase import LIQUID_FRACTION_FLUID
@@ -34,24 +38,44 @@ from pool.run.measures import comparison_measures
 
 CASE = "fem_weld_sensitivity"
 TARGET = 0.02
+# the Carman–Kozeny constant of the study [kg m-3 s-1]: set in the case, not the shared
+# default flow.mushy_constant (docs/model.md section 10, decision F7)
+MUSHY_CONSTANT = 1.0e9
 
 
 def base_case(end_time: float = 1.0) -> dict:
     return {"model": "fem", "mode": "flow", "numerics": {"end_time": end_time},
             "surface_forces": {"law": "paper_table5", "sign": -1.0},
+            "flow": {"mushy_constant": MUSHY_CONSTANT},
             "output": {"snapshot_interval": 0.1, "metrics_interval": 0.01, "checkpoint_interval": 0.1}}
 
 
+def refined_mesh(fc: FemConfig, refine: float) -> dict:
+    """The ``fem`` mesh keys of ``fc`` refined by the factor ``refine``: every cell
+    ``refine`` times smaller with the same grading (radial and first depth cells divided by
+    it, the depth growth factor taken to the power 1/refine, the cell counts of the uniform
+    radius, of the resolved depth zone and of the graded tails multiplied by it)."""
+    n_u = int(round(fc.uniform_radius / fc.radial_cell))
+    out = {"radial_cell": fc.radial_cell / refine, "first_depth_cell": fc.first_depth_cell / refine,
+           "n_radial": int(round(n_u * refine)) + int(round((fc.n_radial - n_u) * refine))}
+    if fc.uniform_depth > 0:
+        growth = fc.depth_growth ** (1.0 / refine)
+        cap = max(fc.radial_cell, fc.first_depth_cell)
+        n_zone = zone_points(fc.first_depth_cell, cap, fc.uniform_depth, fc.depth_growth).size - 1
+        n_fine = zone_points(out["first_depth_cell"], cap / refine, fc.uniform_depth, growth).size - 1
+        out.update(depth_growth=growth, n_depth=n_fine + int(round((fc.n_depth - n_zone) * refine)))
+    else:
+        out["n_depth"] = int(round(fc.n_depth * refine))
+    return out
+
+
 def variants(end_time: float = 1.0, refine: float = 1.5) -> dict:
-    d = FemConfig()
-    fine = {"n_radial": int(round(d.n_radial * refine)), "n_depth": int(round(d.n_depth * refine)),
-            "radial_cell": d.radial_cell / refine, "first_depth_cell": d.first_depth_cell / refine}
     base = base_case(end_time)
     return {
         "default": base,
-        "mushy_constant_x10": {**base, "flow": {"mushy_constant": 10.0 * PoolCase().flow.mushy_constant}},
-        "rtol_halved": {**base, "fem": {"rtol": 0.5 * d.rtol}},
-        "mesh_refined": {**base, "fem": fine},
+        "mushy_constant_x10": {**base, "flow": {"mushy_constant": 10.0 * MUSHY_CONSTANT}},
+        "rtol_halved": {**base, "fem": {"rtol": 0.5 * FemConfig().rtol}},
+        "mesh_refined": {**base, "fem": refined_mesh(FemConfig(), refine)},
     }
 
 
