@@ -126,6 +126,7 @@ class FlowParams:
     reused for up to milu_reuse_steps steps while the set and numbering of the unknowns is
     unchanged — an older factorisation is still an SPD preconditioner) or "jacobi";
     wall_surface: 1 = WALL particles may be Dirichlet free surface (density criterion);
+    surface_detector: free-surface method, "asymmetry" (default) or "sector";
     det_min: corrected-gradient fallback threshold;
     viscosity: "implicit" or "explicit"; visc_rtol; visc_implicit_min: below this
     diffusion number ν_max Δt / l0² the implicit step is replaced by the explicit update
@@ -158,6 +159,7 @@ class FlowParams:
     beta: float = 0.97
     beta_low: float = 0.8
     f_min: float = 0.35
+    surface_detector: str = "asymmetry"
     gamma: float = 0.01
     div_weight: float = 1.0
     wall_surface: int = 1
@@ -459,7 +461,7 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     nd = number_density_serial(r1, jp, jx, p.re_n)
     if p.free_surface:
         surf = detect_free_surface(r1, kind, nd, jp, jx, p.re_n, p.n0_n, p.beta, p.beta_low,
-                                   p.f_min, p.wall_surface)
+                                   p.f_min, p.wall_surface, p.surface_detector)
     else:
         surf = np.zeros(n, dtype=np.int8)
     div = ppe_divergence(p, u2, r1, kind, jp, jx)
