@@ -330,9 +330,8 @@ class SurfaceForcesConfig:
     force of Brackbill, Kothe & Zemach (1992) on the interface band of a smoothed colour
     function (pool.numerics.interface, pool.scheme.surface): surface tension σκn̂δ_s,
     Marangoni stress (I − n̂n̂)·∇σ δ_s, arc pressure and shear as tractions through the same
-    δ_s, on every liquid particle of the band; every liquid particle moves (delta_s, delta_m
-    > 0 switch its terms on). Not the default: on the reduced weld case it ejects liquid
-    (docs/model.md, S9).
+    δ_s, on every particle of the band in the liquid body (delta_s, delta_m > 0 switch its
+    terms on). Not the default: on the Table 5 case it ejects liquid (docs/model.md, S10).
 
     law: σ(T) law (pool.physics.surface_tension_laws): "paper_table5" σ = sign·0.49e-3·T + 2.625
     (``sign`` −1: pure iron, dσ/dT < 0; +1: the paper's positive comparison case),

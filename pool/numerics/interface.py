@@ -35,7 +35,7 @@ Int. J. Numer. Meth. Fluids 33:333; Adami, Hu & Adams 2010, J. Comput. Phys. 229
    :func:`height_function_curvature`), positive where the metal is convex. The colour's
    own divergence ∇·n̂ (Brackbill et al. Eq. 15) is not used: with no gas particles it sees
    a dip where a surface particle is lifted, so its force would push the particle further
-   out (docs/model.md, S9).
+   out (docs/model.md, S10).
 
 All kernels are ``@njit(cache=True)`` pure functions over arrays: positions ``pos`` (N, 2)
 [m], an int8 mask ``condensed`` (1 for the particles that are metal), a CSR neighbour list

@@ -277,14 +277,20 @@ class WeldStep:
 
     def _continuum_geometry(self, pos, kind, ip, ix, near, receives):
         """The band geometry of the continuum surface model (pool.scheme.surface): the plate's
-        metal, liquid and solid, is the condensed phase; the loads act on the band's liquid
-        particles (``mask``, ``loaded``), and every liquid particle moves."""
+        metal, liquid and solid, is the condensed phase; the loads act on the band's particles
+        of the liquid body (``mask``, ``loaded``), which moves; liquid outside the body (the
+        one-layer film of the first melt, W3) is held as with the paper model. Without that
+        hold the Table 5 case ejects liquid (docs/model.md, S10)."""
         geo = interface_fields(pos, self.material, ip, ix, self.l0)
-        mask = ((geo["band"] != 0) & (kind == FLUID)).astype(np.int8)
-        held = np.zeros(self.n, dtype=bool)
+        fluid = (kind == FLUID).astype(np.int8)
+        body = liquid_body(pos, fluid, ip, ix, self.model.re_n, BODY_MIN_LIQUID_NEIGHBOURS)
+        held = (kind == FLUID) & (body == 0)
+        mask = ((geo["band"] != 0) & (kind == FLUID) & ~held).astype(np.int8)
+        moving = kind.copy()
+        moving[held] = SOLID
         return dict(ip=ip, ix=ix, normal=geo["normal"], outer=mask, loaded=mask, mask=mask,
-                    body=(kind == FLUID).astype(np.int8), near=near, kind=kind,
-                    receives=receives, held=held, moving=kind.copy(), interface=geo)
+                    body=body, near=near, kind=kind, receives=receives, held=held,
+                    moving=moving, interface=geo)
 
     def on_plate(self):
         """Particles that can receive the arc: spatter has left the arc's reach and does not
