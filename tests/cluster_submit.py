@@ -9,7 +9,6 @@ JSON line Snakemake writes into every jobscript: rule, threads, resources) as
 the job ended from the marker files its jobscript writes (cluster-generic without a status
 command).
 """
-import json
 import re
 import subprocess
 import sys
