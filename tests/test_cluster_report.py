@@ -69,8 +69,8 @@ def test_slurm_profile_validates_on_a_dry_run():
 
 @pytest.fixture(scope="module")
 def cluster_run(tmp_path_factory):
-    """A tiny workflow (a Gaussian arc on a flow-mode axisymmetric FEM pool) run through the
-    cluster-generic executor, then its report."""
+    """A tiny workflow (a Gaussian arc on a flow-mode axisymmetric FEM pool) with its process
+    map run through the cluster-generic executor, then its report."""
     pytest.importorskip("snakemake_executor_plugin_cluster_generic")
     tmp = tmp_path_factory.mktemp("cluster")
     cfg = tmp / "config.yaml"
@@ -81,12 +81,13 @@ def cluster_run(tmp_path_factory):
         "runs": [{"arc": "g", "pool": "fem"}]}))
     records = tmp / "jobs"
     submit = f"{sys.executable} {ROOT / 'tests' / 'cluster_submit.py'} {records}"
-    run = snakemake("--executor", "cluster-generic", "--cluster-generic-submit-cmd", submit,
-                    "--jobs", "2", "--seconds-between-status-checks", "1", "--latency-wait", "30",
-                    "--quiet", "--configfile", str(cfg))
+    run = snakemake("all", "sweep", "--executor", "cluster-generic",
+                    "--cluster-generic-submit-cmd", submit, "--jobs", "2",
+                    "--seconds-between-status-checks", "1", "--latency-wait", "30", "--quiet",
+                    "--configfile", str(cfg))
     assert run.returncode == 0, run.stderr[-3000:]
     report = tmp / "report.html"
-    rep = snakemake("--report", str(report), "--configfile", str(cfg))
+    rep = snakemake("all", "sweep", "--report", str(report), "--configfile", str(cfg))
     assert rep.returncode == 0, rep.stderr[-3000:]
     jobs = [json.loads(p.read_text()) for p in sorted(records.glob("*.json"))]
     return {"tmp": tmp, "jobs": jobs, "report": report}
@@ -97,7 +98,7 @@ def test_cluster_jobs_are_separate_and_carry_their_resources(cluster_run):
     jobs = cluster_run["jobs"]
     rules = sorted(j["rule"] for j in jobs)
     # one batch job per rule instance; the target rule `all` stays local
-    assert rules == sorted(["arc", "pool", "plots", "velocity", "compare"]), rules
+    assert rules == sorted(["arc", "pool", "plots", "velocity", "compare", "process_map"]), rules
     assert len({j["jobid"] for j in jobs}) == len(jobs)
     blocks = rule_blocks()
     for j in jobs:
@@ -118,8 +119,9 @@ def test_report_holds_every_figure_and_table_with_its_caption(cluster_run):
     html = cluster_run["report"].read_text(errors="replace")
     assert 10_000 < len(html)
     for entry in ("arc_profiles.png", "temperature.png", "depth_width.png", "velocity.png",
-                  "fusion_lines.png", "summary.html", "summary.csv", "summary_extra.csv"):
+                  "fusion_lines.png", "summary.html", "summary.csv", "summary_extra.csv",
+                  "process_map.png", "arc_maxima.png", "sweep.html"):
         assert entry in html, entry
     for caption in ("Anode-surface profiles", "The compare table", "Fusion boundaries",
-                    "Velocity [m s-1] of the liquid", "arcpool: TIG arc"):
+                    "Velocity [m s-1] of the liquid", "arcpool: TIG arc", "Process map of the sweep"):
         assert caption in html, caption
