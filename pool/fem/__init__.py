@@ -13,7 +13,8 @@ depressed (docs/model.md, section 10).
 Two geometries: ``axisymmetric`` (a disc under the arc axis, the spot weld's real geometry)
 and ``planar`` (the paper's cross-section, per metre of depth). Modules, downwards:
 :mod:`~pool.fem.mesh` and :mod:`~pool.fem.assembly` (numerics), :mod:`~pool.fem.forms` and
-:mod:`~pool.fem.energy` (physics), :mod:`~pool.fem.solver` (the step and its control),
+:mod:`~pool.fem.energy` (physics), :mod:`~pool.fem.problem` (sides, numerics, problem),
+:mod:`~pool.fem.solver` (the step and its control),
 :mod:`~pool.fem.run` (the loop, records, checkpoints), :mod:`~pool.fem.output` and
 :mod:`~pool.fem.plots` (I/O).
 """
