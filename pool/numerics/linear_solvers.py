@@ -387,6 +387,17 @@ def pcg_mdilu(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega):
     = ||r||/||r̂|| at the last evaluation) passes the tolerance, and the iteration goes on
     if it does not. Returns ``(x, iterations, relative_residual)``.
     """
+    parts = split_strict_triangles(a_ptr, a_idx, a_val)
+    return pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts)
+
+
+@nb.njit(cache=True)
+def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts):
+    """:func:`pcg_mdilu` with the split of A given: ``parts = (diag, l_ptr, l_idx, l_val,
+    u_ptr, u_idx, u_val)`` of :func:`split_strict_triangles` (or of
+    :func:`pool.numerics.ppe.assemble_ppe_split`, which writes it in the assembly pass).
+    Same iterates, stopping rule and return value."""
+    diag, l_ptr, l_idx, l_val, u_ptr, u_idx, u_val = parts
     m = b.shape[0]
     x = x0.copy()
     if m == 0:
@@ -399,8 +410,6 @@ def pcg_mdilu(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega):
     r0n2 = _true_residual2(a_ptr, a_idx, a_val, b, x, work)
     if r0n2 <= tol2:
         return x, 0, math.sqrt(r0n2) / bnorm
-    diag, l_ptr, l_idx, l_val, u_ptr, u_idx, u_val = split_strict_triangles(a_ptr, a_idx,
-                                                                            a_val)
     d = modified_dilu_diagonal(diag, l_ptr, l_idx, l_val, u_ptr, u_val, omega)
     sq = np.empty(m)
     kk = np.empty(m)

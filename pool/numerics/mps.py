@@ -187,6 +187,46 @@ def number_density_serial(pos, indptr, indices, re):
 
 
 @nb.njit(cache=True)
+def filtered_density_divergence(u, pos, indptr, indices, re, n0, with_div):
+    """One pass over a CSR neighbour list (a Verlet list with pairs beyond ``re``): the
+    sub-list of the pairs closer than ``re`` [m] (as
+    :func:`pool.numerics.neighbors.filter_neighbors`), the number density on it (as
+    :func:`number_density_serial`) and, if ``with_div``, the divergence of ``u`` on it (as
+    :func:`vector_divergence`; else zeros). Each sum is taken over the same pairs in the
+    same order as those functions take it, so the values are bitwise theirs.
+
+    Returns ``(sub_indptr, sub_indices, nd, div)``.
+    """
+    n = indptr.shape[0] - 1
+    r2max = re * re
+    out_ptr = np.zeros(n + 1, dtype=np.int64)
+    out = np.empty(indices.shape[0], dtype=np.int64)
+    nd = np.zeros(n)
+    div = np.zeros(n)
+    p = 0
+    for i in range(n):
+        s = 0.0
+        sd = 0.0
+        for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
+            j = nb.uint64(indices[k])
+            dx = pos[j, 0] - pos[i, 0]
+            dy = pos[j, 1] - pos[i, 1]
+            r2 = dx * dx + dy * dy
+            if r2 < r2max:
+                out[p] = j
+                p += 1
+                w = weight(math.sqrt(r2), re)
+                s += w
+                if with_div and w != 0.0:
+                    sd += ((u[j, 0] - u[i, 0]) * dx + (u[j, 1] - u[i, 1]) * dy) * w / r2
+        out_ptr[i + 1] = p
+        nd[i] = s
+        if with_div:
+            div[i] = DIM / n0 * sd
+    return out_ptr, out[:p], nd, div
+
+
+@nb.njit(cache=True)
 def vector_divergence_corrected(u, pos, indptr, indices, re, n0):
     """Divergence of a vector field with the first-order correction matrix of Khayyer &
     Gotoh (2011, "Enhancement of stability and accuracy of the moving particle

@@ -173,15 +173,32 @@ def _cell_pairs(pos, radius, order, cell_start, cell, ncx, ncy, indptr, indices,
 
 
 @nb.njit(cache=True)
+def _candidate_count(cell_start, cell, ncx, ncy):
+    """Σ_i (particles in the 3 × 3 cells around i's cell): an upper bound of the pair count
+    of :func:`_cell_pairs`, from the cell counts alone."""
+    n = cell.shape[0]
+    tot = 0
+    for i in range(n):
+        cx = cell[i] % ncx
+        cy = cell[i] // ncx
+        for yy in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            x0 = max(cx - 1, 0) + ncx * yy
+            x1 = min(cx + 2, ncx) + ncx * yy
+            tot += cell_start[x1] - cell_start[x0]
+    return tot
+
+
+@nb.njit(cache=True)
 def _neighbor_list_and_order(pos, radius):
+    """:func:`neighbor_list_serial` plus the cell order of the sort. One distance pass:
+    the pairs are written into a buffer sized by :func:`_candidate_count` and copied to
+    their exact length (same pairs, same order as a count pass followed by a fill pass)."""
     order, cell_start, cell, ncx, ncy = cell_sort(pos, radius)
     n = pos.shape[0]
     indptr = np.zeros(n + 1, dtype=np.int64)
-    dummy = np.empty(0, dtype=np.int64)
-    m = _cell_pairs(pos, radius, order, cell_start, cell, ncx, ncy, indptr, dummy, False)
-    indices = np.empty(m, dtype=np.int64)
-    _cell_pairs(pos, radius, order, cell_start, cell, ncx, ncy, indptr, indices, True)
-    return indptr, indices, order
+    buf = np.empty(_candidate_count(cell_start, cell, ncx, ncy), dtype=np.int64)
+    m = _cell_pairs(pos, radius, order, cell_start, cell, ncx, ncy, indptr, buf, True)
+    return indptr, buf[:m].copy(), order
 
 
 @nb.njit(cache=True)

@@ -100,20 +100,10 @@ def csr_row_pointer(pos, indptr, indices, idx, m, re):
 
 
 @nb.njit(cache=True)
-def assemble_ppe(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
-                 rho, alpha, dt, order):
-    """CSR matrix and right-hand side of the PPE (module docstring), SPD.
-
-    Returns ``(idx, a_ptr, a_idx, a_val, b)``; ``idx`` maps particles to unknowns
-    (numbered along ``order``, see :func:`ppe_unknowns`).
-    Matrix units s-2 Pa-1 (i.e. m kg-1), right-hand side s-2.
-
-    One pass over the neighbour list: the rows are filled in unknown order (particles
-    visited along ``order``) into arrays sized by the neighbour-list row lengths (an upper
-    bound), so the pair distance and weight are evaluated once per pair (the former
-    two-pass build with :func:`csr_row_pointer` evaluated every distance twice).
-    Diagonal first in each row, off-diagonals in neighbour-list order.
-    """
+def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam, rho,
+              alpha, dt, order, split):
+    """Kernel of :func:`assemble_ppe` and :func:`assemble_ppe_split` (``split``: also
+    write the diagonal and the strictly lower and upper parts, else those are empty)."""
     n = pos.shape[0]
     idx, m = ppe_unknowns(kind, surface, order)
     c = 4.0 / (n0 * lam * rho)  # 2 d / (n0 λ ρ), d = 2
@@ -126,8 +116,18 @@ def assemble_ppe(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n
     a_idx = np.empty(cap, dtype=np.int64)
     a_val = np.empty(cap)
     b = np.empty(m)
+    scap = cap if split else 0
+    diag_out = np.empty(m if split else 0)
+    l_ptr = np.zeros(m + 1 if split else 1, dtype=np.int64)
+    u_ptr = np.zeros(m + 1 if split else 1, dtype=np.int64)
+    l_idx = np.empty(scap, dtype=np.int64)
+    l_val = np.empty(scap)
+    u_idx = np.empty(scap, dtype=np.int64)
+    u_val = np.empty(scap)
     re2 = re * re
     p = 0
+    pl = 0
+    pu = 0
     for kk in range(n):
         i = order[kk]
         r = idx[i]
@@ -149,16 +149,67 @@ def assemble_ppe(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n
                 continue
             w = weight(math.sqrt(r2), re)
             diag += c * w
-            if idx[j] >= 0:
-                a_idx[p] = idx[j]
-                a_val[p] = -c * w
+            col = idx[j]
+            if col >= 0:
+                v = -c * w
+                a_idx[p] = col
+                a_val[p] = v
                 p += 1
+                if split:
+                    if col < r:
+                        l_idx[pl] = col
+                        l_val[pl] = v
+                        pl += 1
+                    else:
+                        u_idx[pu] = col
+                        u_val[pu] = v
+                        pu += 1
             else:
                 rhs += c * w * p_dirichlet[j]
         a_val[d_at] = diag
         b[r] = rhs
         a_ptr[r + 1] = p
-    return idx, a_ptr, a_idx[:p], a_val[:p], b
+        if split:
+            diag_out[r] = diag
+            l_ptr[r + 1] = pl
+            u_ptr[r + 1] = pu
+    return (idx, a_ptr, a_idx[:p], a_val[:p], b, diag_out, l_ptr, l_idx[:pl], l_val[:pl],
+            u_ptr, u_idx[:pu], u_val[:pu])
+
+
+@nb.njit(cache=True)
+def assemble_ppe(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
+                 rho, alpha, dt, order):
+    """CSR matrix and right-hand side of the PPE (module docstring), SPD.
+
+    Returns ``(idx, a_ptr, a_idx, a_val, b)``; ``idx`` maps particles to unknowns
+    (numbered along ``order``, see :func:`ppe_unknowns`).
+    Matrix units s-2 Pa-1 (i.e. m kg-1), right-hand side s-2.
+
+    One pass over the neighbour list: the rows are filled in unknown order (particles
+    visited along ``order``) into arrays sized by the neighbour-list row lengths (an upper
+    bound), so the pair distance and weight are evaluated once per pair (the former
+    two-pass build with :func:`csr_row_pointer` evaluated every distance twice).
+    Diagonal first in each row, off-diagonals in neighbour-list order.
+    """
+    out = _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
+                    rho, alpha, dt, order, False)
+    return out[0], out[1], out[2], out[3], out[4]
+
+
+@nb.njit(cache=True)
+def assemble_ppe_split(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
+                       rho, alpha, dt, order):
+    """:func:`assemble_ppe` that also returns the split the modified D-ILU solver needs,
+    written in the same pass: ``(idx, a_ptr, a_idx, a_val, b, (diag, l_ptr, l_idx, l_val,
+    u_ptr, u_idx, u_val))`` with the parts exactly as
+    :func:`pool.numerics.linear_solvers.split_strict_triangles` makes them from the CSR
+    matrix (same entries, same order), for
+    :func:`pool.numerics.linear_solvers.pcg_mdilu_split`."""
+    out = _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
+                    rho, alpha, dt, order, True)
+    return (out[0], out[1], out[2], out[3], out[4],
+            (out[5], out[6], out[7], out[8], out[9], out[10], out[11]))
 
 
 @nb.njit(cache=True)

@@ -94,12 +94,13 @@ from .free_surface import detect_free_surface
 from .gradient import (pressure_gradient_corrected, pressure_gradient_min,
                        pressure_gradient_symmetric)
 from .guards import check_flow_state, raise_if_bad
-from .linear_solvers import milu0, pcg_jacobi, pcg_mdilu, pcg_milu_sparse, pcg_preconditioned
-from .mps import (LATTICES, lattice_constants, number_density_serial, vector_divergence,
+from .linear_solvers import (milu0, pcg_jacobi, pcg_mdilu, pcg_mdilu_split, pcg_milu_sparse,
+                             pcg_preconditioned)
+from .mps import (LATTICES, filtered_density_divergence, lattice_constants, vector_divergence,
                   vector_divergence_corrected)
-from .neighbors import _max_displacement, _neighbor_list_and_order, filter_neighbors
+from .neighbors import _max_displacement, _neighbor_list_and_order
 from .particles import FLUID, SOLID, Particles
-from .ppe import assemble_ppe, gather_unknowns, ppe_source, scatter_pressure
+from .ppe import assemble_ppe, assemble_ppe_split, gather_unknowns, ppe_source, scatter_pressure
 from .viscosity import implicit_viscosity, viscous_acceleration
 
 
@@ -370,14 +371,19 @@ def _as_nu(nu, n):
     return nu
 
 
-def solve_ppe(a_ptr, a_idx, a_val, b, x0, idx, p, ws):
+def solve_ppe(a_ptr, a_idx, a_val, b, x0, idx, p, ws, parts=None):
     """Solve the assembled PPE A x = b [Pa] with the preconditioned CG that
     ``p.ppe_preconditioner`` names (relative tolerance ``p.ppe_rtol`` on the true residual,
     warm start ``x0``). For "milu" the MILU(0) factors are kept in ``ws.milu_cache`` and
     reused for up to ``p.milu_reuse_steps`` solves while the unknown set ``idx`` is
-    unchanged. Returns ``(x, iterations, relative_residual)``.
+    unchanged. ``parts``: for "mdilu", the split of A from
+    :func:`pool.numerics.ppe.assemble_ppe_split` (None: split here).
+    Returns ``(x, iterations, relative_residual)``.
     """
     if p.ppe_preconditioner == "mdilu":
+        if parts is not None:
+            return pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, p.ppe_rtol, p.ppe_maxiter,
+                                   p.mdilu_omega, parts)
         return pcg_mdilu(a_ptr, a_idx, a_val, b, x0, p.ppe_rtol, p.ppe_maxiter, p.mdilu_omega)
     if p.ppe_preconditioner == "milu_sparse":
         return pcg_milu_sparse(a_ptr, a_idx, a_val, b, x0, p.ppe_rtol, p.ppe_maxiter,
@@ -456,23 +462,31 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     r1 = _move(r1, dv, kind, dt)
     rebuilt |= ws.update_neighbors(r1)
     ip, ix = ws.indptr, ws.indices
-    jp, jx = filter_neighbors(r1, ip, ix, p.re_n)  # pairs within re_n at r*
-    # 4: number density, free surface
-    nd = number_density_serial(r1, jp, jx, p.re_n)
+    # 4: pairs within re_n at r*, number density (and the plain divergence) on them in one
+    # pass; free surface
+    plain = p.divergence == "plain"
+    jp, jx, nd, div = filtered_density_divergence(u2, r1, ip, ix, p.re_n, p.n0_n, plain)
     if p.free_surface:
         surf = detect_free_surface(r1, kind, nd, jp, jx, p.re_n, p.n0_n, p.beta, p.beta_low,
                                    p.f_min, p.wall_surface, p.surface_detector)
     else:
         surf = np.zeros(n, dtype=np.int8)
-    div = ppe_divergence(p, u2, r1, kind, jp, jx)
+    if not plain:
+        div = ppe_divergence(p, u2, r1, kind, jp, jx)
     src = ppe_source(div, nd, p.n0_n, dt, gamma, p.div_weight)
     t_asm = time.perf_counter()
-    idx, a_ptr, a_idx, a_val, b = assemble_ppe(r1, kind, surf, p_dir, src, ip, ix, p.re_lap,
-                                               p.n0_lap, p.lam_lap, p.rho,
-                                               p.compressibility, dt, ws.order)
+    parts = None
+    if p.ppe_preconditioner == "mdilu":    # the solver's split written in the same pass
+        idx, a_ptr, a_idx, a_val, b, parts = assemble_ppe_split(
+            r1, kind, surf, p_dir, src, ip, ix, p.re_lap, p.n0_lap, p.lam_lap, p.rho,
+            p.compressibility, dt, ws.order)
+    else:
+        idx, a_ptr, a_idx, a_val, b = assemble_ppe(r1, kind, surf, p_dir, src, ip, ix,
+                                                   p.re_lap, p.n0_lap, p.lam_lap, p.rho,
+                                                   p.compressibility, dt, ws.order)
     t_sol = time.perf_counter()
     x0 = gather_unknowns(state.pressure, idx, b.shape[0])
-    x, ppe_it, ppe_res = solve_ppe(a_ptr, a_idx, a_val, b, x0, idx, p, ws)
+    x, ppe_it, ppe_res = solve_ppe(a_ptr, a_idx, a_val, b, x0, idx, p, ws, parts)
     t_end_sol = time.perf_counter()
     pres = scatter_pressure(x, idx, kind, p_dir, p.clamp_negative_pressure)
     # 6: pressure correction

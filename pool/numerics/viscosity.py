@@ -49,21 +49,33 @@ def viscous_acceleration(vel, pos, kind, nu, indptr, indices, re, n0, lam):
     n = pos.shape[0]
     a = np.zeros((n, 2))
     c = 4.0 / (n0 * lam)
+    # pairs with r² above this bound have r > re (w = 0, skipped below anyway): tested
+    # before the square root and the weight's division, which the cached list's skin
+    # pairs would otherwise pay for nothing
+    r2_skip = re * re * (1.0 + 1e-12)
     for i in range(n):
         if kind[i] != FLUID:
             continue
         ax = 0.0
         ay = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
-            dx = pos[j, 0] - pos[i, 0]
-            dy = pos[j, 1] - pos[i, 1]
-            w = weight(math.sqrt(dx * dx + dy * dy), re)
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        ui = vel[i, 0]
+        vi = vel[i, 1]
+        nui = nu[i]
+        for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
+            j = nb.uint64(indices[k])
+            dx = pos[j, 0] - xi
+            dy = pos[j, 1] - yi
+            r2 = dx * dx + dy * dy
+            if r2 > r2_skip:
+                continue
+            w = weight(math.sqrt(r2), re)
             if w == 0.0:
                 continue
-            nij = pair_viscosity(nu[i], nu[j]) if kind[j] == FLUID else nu[i]
-            ax += nij * w * (vel[j, 0] - vel[i, 0])
-            ay += nij * w * (vel[j, 1] - vel[i, 1])
+            nij = pair_viscosity(nui, nu[j]) if kind[j] == FLUID else nui
+            ax += nij * w * (vel[j, 0] - ui)
+            ay += nij * w * (vel[j, 1] - vi)
         a[i, 0] = c * ax
         a[i, 1] = c * ay
     return a
