@@ -120,45 +120,19 @@ def colour(pos, condensed, indptr, indices, h, vol, c_full):
     return c
 
 
-@nb.njit(cache=True, inline="always")
-def _correction(i, pos, use, indptr, indices, h, vol):
-    """Inverse of M_i = Σ_j V (r_j − r_i) ⊗ ∇_i W_ij over neighbours with use[j] != 0 (the
-    Bonet–Lok correction); the identity where M is nearly singular (det < 0.05)."""
-    m00 = m01 = m10 = m11 = 0.0
-    for k in range(indptr[i], indptr[i + 1]):
-        j = indices[k]
-        if j == i or use[j] == 0:
-            continue
-        dx = pos[j, 0] - pos[i, 0]
-        dy = pos[j, 1] - pos[i, 1]
-        r = math.sqrt(dx * dx + dy * dy)
-        if r <= 0.0 or r >= h:
-            continue
-        # ∇_i W_ij = W'(r) (r_i − r_j)/r
-        g = wendland_slope(r, h) / r
-        gx = -g * dx
-        gy = -g * dy
-        m00 += vol * dx * gx
-        m01 += vol * dx * gy
-        m10 += vol * dy * gx
-        m11 += vol * dy * gy
-    det = m00 * m11 - m01 * m10
-    if det < 0.05:
-        return 1.0, 0.0, 0.0, 1.0
-    return m11 / det, -m01 / det, -m10 / det, m00 / det
-
-
 @nb.njit(cache=True)
 def corrected_gradient(c, pos, condensed, indptr, indices, h, vol):
     """Corrected gradient ∇c_i = M_i⁻ᵀ Σ_j V (c_j − c_i) ∇_i W_ij of a field c over condensed j
     (step 2 of the module docstring; the colour, or σ for the Marangoni stress) [c m-1],
-    (N, 2); 0 at particles that are not condensed."""
+    (N, 2); 0 at particles that are not condensed. M_i = Σ_j V (r_j − r_i) ⊗ ∇_i W_ij is
+    the Bonet–Lok correction over the same neighbours, replaced by the identity where it is
+    nearly singular (det M < 0.05)."""
     n = pos.shape[0]
     out = np.zeros((n, 2))
     for i in range(n):
         if condensed[i] == 0:
             continue
-        a00, a01, a10, a11 = _correction(i, pos, condensed, indptr, indices, h, vol)
+        m00 = m01 = m10 = m11 = 0.0
         sx = 0.0
         sy = 0.0
         for k in range(indptr[i], indptr[i + 1]):
@@ -170,10 +144,22 @@ def corrected_gradient(c, pos, condensed, indptr, indices, h, vol):
             r = math.sqrt(dx * dx + dy * dy)
             if r <= 0.0 or r >= h:
                 continue
+            # ∇_i W_ij = W'(r) (r_i − r_j)/r
             g = wendland_slope(r, h) / r
-            dc = vol * (c[j] - c[i])
-            sx += -dc * g * dx
-            sy += -dc * g * dy
+            gx = -vol * g * dx
+            gy = -vol * g * dy
+            m00 += dx * gx
+            m01 += dx * gy
+            m10 += dy * gx
+            m11 += dy * gy
+            dc = c[j] - c[i]
+            sx += dc * gx
+            sy += dc * gy
+        det = m00 * m11 - m01 * m10
+        if det < 0.05:
+            a00, a01, a10, a11 = 1.0, 0.0, 0.0, 1.0
+        else:
+            a00, a01, a10, a11 = m11 / det, -m01 / det, -m10 / det, m00 / det
         # Σ_j V (c_j − c_i) ∇W_ij = Mᵀ ∇c  →  ∇c = M⁻ᵀ s
         out[i, 0] = a00 * sx + a10 * sy
         out[i, 1] = a01 * sx + a11 * sy
