@@ -111,7 +111,7 @@ def pressure_gradient_symmetric(pressure, pos, kind, indptr, indices, re, n0):
 
 
 @nb.njit(cache=True)
-def pressure_gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min):
+def _gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min, w_pair):
     """Minimum-pressure gradient with the first-order correction matrix [Pa m-1], FLUID only.
 
     Khayyer & Gotoh (2011, "Enhancement of stability and accuracy of the moving particle
@@ -126,7 +126,11 @@ def pressure_gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, de
     the hydrostatic gradient (which lets the top layer sink into the one below: a short-wave
     surface instability in a tank at rest). Where det C_i < ``det_min`` (a nearly isolated
     particle) the uncorrected Eq. 2 is used. DUMMY neighbours are skipped.
+    ``w_pair``: the weights w(r_ij; re) aligned with ``indices`` (from
+    :func:`pool.numerics.mps.filtered_density_divergence` on the same list and positions),
+    or empty: computed here.
     """
+    given = w_pair.shape[0] > 0
     n = pos.shape[0]
     g = np.zeros((n, 2))
     re2 = re * re
@@ -148,15 +152,19 @@ def pressure_gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, de
             r2 = dx * dx + dy * dy
             if r2 >= re2:
                 continue
-            w = re / math.sqrt(r2) - 1.0 if r2 > 0.0 else 0.0
+            if given:
+                w = w_pair[k] if r2 > 0.0 else 0.0
+            else:
+                w = re / math.sqrt(r2) - 1.0 if r2 > 0.0 else 0.0
             if w == 0.0:
                 continue
-            f = (pressure[j] - pmin) * w / r2
+            wr = w / r2                  # one division per pair for the four sums
+            f = (pressure[j] - pmin) * wr
             gx += f * dx
             gy += f * dy
-            cxx += w * dx * dx / r2
-            cxy += w * dx * dy / r2
-            cyy += w * dy * dy / r2
+            cxx += wr * dx * dx
+            cxy += wr * dx * dy
+            cyy += wr * dy * dy
         s = 2.0 / n0
         gx *= s
         gy *= s
@@ -171,3 +179,19 @@ def pressure_gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, de
             g[i, 0] = gx
             g[i, 1] = gy
     return g
+
+
+@nb.njit(cache=True)
+def pressure_gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min):
+    """Minimum-pressure gradient with the first-order correction matrix [Pa m-1], FLUID only
+    (Khayyer & Gotoh 2011; formula, fallback and units in :func:`_gradient_corrected`)."""
+    return _gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min,
+                               np.empty(0))
+
+
+@nb.njit(cache=True)
+def pressure_gradient_corrected_w(pressure, pos, kind, indptr, indices, re, n0, det_min,
+                                  w_pair):
+    """:func:`pressure_gradient_corrected` with the pair weights of ``re`` given, aligned
+    with ``indices`` (:func:`pool.numerics.mps.filtered_density_divergence`)."""
+    return _gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min, w_pair)

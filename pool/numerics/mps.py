@@ -187,35 +187,57 @@ def number_density_serial(pos, indptr, indices, re):
 
 
 @nb.njit(cache=True)
-def filtered_density_divergence(u, pos, indptr, indices, re, n0, with_div):
+def filtered_density_divergence(u, pos, indptr, indices, re, n0, with_div, kind, re_lap,
+                                skip_kind):
     """One pass over a CSR neighbour list (a Verlet list with pairs beyond ``re``): the
     sub-list of the pairs closer than ``re`` [m] (as
     :func:`pool.numerics.neighbors.filter_neighbors`), the number density on it (as
-    :func:`number_density_serial`) and, if ``with_div``, the divergence of ``u`` on it (as
-    :func:`vector_divergence`; else zeros). Each sum is taken over the same pairs in the
-    same order as those functions take it, so the values are bitwise theirs.
+    :func:`number_density_serial`), if ``with_div`` the divergence of ``u`` on it (as
+    :func:`vector_divergence`; else zeros), and the pair weights for the kernels that
+    follow at the same positions, each pair's square root taken once:
 
-    Returns ``(sub_indptr, sub_indices, nd, div)``.
+    * ``w_sub`` (aligned with the sub-list): w(r_ij; ``re``), Eq. 4;
+    * ``w_lap`` (aligned with the full list): w(r_ij; ``re_lap``) for the pairs with
+      r_ij² < re_lap², −1 for the others (also for a NaN distance) and for every pair of
+      a particle of kind ``skip_kind`` (not computed there).
+
+    Each sum is taken over the same pairs in the same order as those functions take it,
+    and each weight is computed as :func:`weight` computes it, so the values are bitwise
+    theirs. Returns ``(sub_indptr, sub_indices, nd, div, w_sub, w_lap)``.
     """
     n = indptr.shape[0] - 1
     r2max = re * re
+    r2lap = re_lap * re_lap
     out_ptr = np.zeros(n + 1, dtype=np.int64)
     out = np.empty(indices.shape[0], dtype=np.int64)
+    w_sub = np.empty(indices.shape[0])
+    w_lap = np.empty(indices.shape[0])
     nd = np.zeros(n)
     div = np.zeros(n)
     p = 0
     for i in range(n):
         s = 0.0
         sd = 0.0
+        xi = pos[i, 0]
+        yi = pos[i, 1]
+        lap = kind[i] != skip_kind
         for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
             j = nb.uint64(indices[k])
-            dx = pos[j, 0] - pos[i, 0]
-            dy = pos[j, 1] - pos[i, 1]
+            dx = pos[j, 0] - xi
+            dy = pos[j, 1] - yi
             r2 = dx * dx + dy * dy
+            if not (r2 < r2lap and lap):
+                w_lap[k] = -1.0
+                if not r2 < r2max:
+                    continue
+            r = math.sqrt(r2)
+            if lap and r2 < r2lap:
+                w_lap[k] = weight(r, re_lap)
             if r2 < r2max:
                 out[p] = j
+                w = weight(r, re)
+                w_sub[p] = w
                 p += 1
-                w = weight(math.sqrt(r2), re)
                 s += w
                 if with_div and w != 0.0:
                     sd += ((u[j, 0] - u[i, 0]) * dx + (u[j, 1] - u[i, 1]) * dy) * w / r2
@@ -223,7 +245,7 @@ def filtered_density_divergence(u, pos, indptr, indices, re, n0, with_div):
         nd[i] = s
         if with_div:
             div[i] = DIM / n0 * sd
-    return out_ptr, out[:p], nd, div
+    return out_ptr, out[:p], nd, div, w_sub[:p], w_lap
 
 
 @nb.njit(cache=True)

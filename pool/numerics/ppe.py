@@ -101,9 +101,12 @@ def csr_row_pointer(pos, indptr, indices, idx, m, re):
 
 @nb.njit(cache=True)
 def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam, rho,
-              alpha, dt, order, split):
+              alpha, dt, order, split, w_pair):
     """Kernel of :func:`assemble_ppe` and :func:`assemble_ppe_split` (``split``: also
-    write the diagonal and the strictly lower and upper parts, else those are empty)."""
+    write the diagonal and the strictly lower and upper parts, else those are empty;
+    ``w_pair``: the pair weights w(r_ij; re) aligned with ``indices``, −1 for the pairs
+    not closer than re, as :func:`pool.numerics.mps.filtered_density_divergence` gives
+    them, or empty: computed here)."""
     n = pos.shape[0]
     idx, m = ppe_unknowns(kind, surface, order)
     c = 4.0 / (n0 * lam * rho)  # 2 d / (n0 λ ρ), d = 2
@@ -125,6 +128,7 @@ def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, 
     u_idx = np.empty(scap, dtype=np.int64)
     u_val = np.empty(scap)
     re2 = re * re
+    given = w_pair.shape[0] > 0
     p = 0
     pl = 0
     pu = 0
@@ -142,12 +146,17 @@ def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, 
             j = nb.uint64(indices[k])
             if kind[j] == DUMMY:
                 continue
-            dx = pos[j, 0] - pos[i, 0]
-            dy = pos[j, 1] - pos[i, 1]
-            r2 = dx * dx + dy * dy
-            if not r2 < re2:  # also false for NaN
-                continue
-            w = weight(math.sqrt(r2), re)
+            if given:
+                w = w_pair[k]
+                if w < 0.0:
+                    continue
+            else:
+                dx = pos[j, 0] - pos[i, 0]
+                dy = pos[j, 1] - pos[i, 1]
+                r2 = dx * dx + dy * dy
+                if not r2 < re2:  # also false for NaN
+                    continue
+                w = weight(math.sqrt(r2), re)
             diag += c * w
             col = idx[j]
             if col >= 0:
@@ -193,21 +202,23 @@ def assemble_ppe(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n
     Diagonal first in each row, off-diagonals in neighbour-list order.
     """
     out = _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
-                    rho, alpha, dt, order, False)
+                    rho, alpha, dt, order, False, np.empty(0))
     return out[0], out[1], out[2], out[3], out[4]
 
 
 @nb.njit(cache=True)
 def assemble_ppe_split(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
-                       rho, alpha, dt, order):
+                       rho, alpha, dt, order, w_pair):
     """:func:`assemble_ppe` that also returns the split the modified D-ILU solver needs,
     written in the same pass: ``(idx, a_ptr, a_idx, a_val, b, (diag, l_ptr, l_idx, l_val,
     u_ptr, u_idx, u_val))`` with the parts exactly as
     :func:`pool.numerics.linear_solvers.split_strict_triangles` makes them from the CSR
     matrix (same entries, same order), for
-    :func:`pool.numerics.linear_solvers.pcg_mdilu_split`."""
+    :func:`pool.numerics.linear_solvers.pcg_mdilu_split`. ``w_pair``: the pair weights
+    of ``re`` aligned with ``indices`` (−1: not a pair within re) from
+    :func:`pool.numerics.mps.filtered_density_divergence`, or an empty array."""
     out = _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
-                    rho, alpha, dt, order, True)
+                    rho, alpha, dt, order, True, w_pair)
     return (out[0], out[1], out[2], out[3], out[4],
             (out[5], out[6], out[7], out[8], out[9], out[10], out[11]))
 

@@ -91,7 +91,7 @@ import numpy as np
 
 from .collision import collision_velocity_change
 from .free_surface import detect_free_surface
-from .gradient import (pressure_gradient_corrected, pressure_gradient_min,
+from .gradient import (pressure_gradient_corrected_w, pressure_gradient_min,
                        pressure_gradient_symmetric)
 from .guards import check_flow_state, raise_if_bad
 from .linear_solvers import (milu0, pcg_jacobi, pcg_mdilu, pcg_mdilu_split, pcg_milu_sparse,
@@ -99,7 +99,7 @@ from .linear_solvers import (milu0, pcg_jacobi, pcg_mdilu, pcg_mdilu_split, pcg_
 from .mps import (LATTICES, filtered_density_divergence, lattice_constants, vector_divergence,
                   vector_divergence_corrected)
 from .neighbors import _max_displacement, _neighbor_list_and_order
-from .particles import FLUID, SOLID, Particles
+from .particles import DUMMY, FLUID, SOLID, Particles
 from .ppe import assemble_ppe, assemble_ppe_split, gather_unknowns, ppe_source, scatter_pressure
 from .viscosity import implicit_viscosity, viscous_acceleration
 
@@ -465,7 +465,8 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     # 4: pairs within re_n at r*, number density (and the plain divergence) on them in one
     # pass; free surface
     plain = p.divergence == "plain"
-    jp, jx, nd, div = filtered_density_divergence(u2, r1, ip, ix, p.re_n, p.n0_n, plain)
+    jp, jx, nd, div, w_n, w_lap = filtered_density_divergence(u2, r1, ip, ix, p.re_n, p.n0_n,
+                                                              plain, kind, p.re_lap, DUMMY)
     if p.free_surface:
         surf = detect_free_surface(r1, kind, nd, jp, jx, p.re_n, p.n0_n, p.beta, p.beta_low,
                                    p.f_min, p.wall_surface, p.surface_detector)
@@ -479,7 +480,7 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     if p.ppe_preconditioner == "mdilu":    # the solver's split written in the same pass
         idx, a_ptr, a_idx, a_val, b, parts = assemble_ppe_split(
             r1, kind, surf, p_dir, src, ip, ix, p.re_lap, p.n0_lap, p.lam_lap, p.rho,
-            p.compressibility, dt, ws.order)
+            p.compressibility, dt, ws.order, w_lap)
     else:
         idx, a_ptr, a_idx, a_val, b = assemble_ppe(r1, kind, surf, p_dir, src, ip, ix,
                                                    p.re_lap, p.n0_lap, p.lam_lap, p.rho,
@@ -491,7 +492,8 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     pres = scatter_pressure(x, idx, kind, p_dir, p.clamp_negative_pressure)
     # 6: pressure correction
     if p.gradient == "corrected":
-        gp = pressure_gradient_corrected(pres, r1, kind, jp, jx, p.re_n, p.n0_n, p.det_min)
+        gp = pressure_gradient_corrected_w(pres, r1, kind, jp, jx, p.re_n, p.n0_n, p.det_min,
+                                           w_n)
     elif p.gradient == "min":
         gp = pressure_gradient_min(pres, r1, kind, jp, jx, p.re_n, p.n0_n)
     else:

@@ -73,7 +73,9 @@ def viscous_acceleration(vel, pos, kind, nu, indptr, indices, re, n0, lam):
             w = weight(math.sqrt(r2), re)
             if w == 0.0:
                 continue
-            nij = pair_viscosity(nui, nu[j]) if kind[j] == FLUID else nui
+            nuj = nu[j]
+            # equal viscosities: the harmonic mean is ν_i itself (no division)
+            nij = nui if (kind[j] != FLUID or nuj == nui) else pair_viscosity(nui, nuj)
             ax += nij * w * (vel[j, 0] - ui)
             ay += nij * w * (vel[j, 1] - vi)
         a[i, 0] = c * ax
