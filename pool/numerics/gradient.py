@@ -110,6 +110,50 @@ def pressure_gradient_symmetric(pressure, pos, kind, indptr, indices, re, n0):
     return g
 
 
+@nb.njit(cache=True, inline="always")
+def _gradient_corrected_row(i, pressure, pos, kind, indptr, indices, re, n0, det_min,
+                            w_pair, given, re2):
+    """⟨∇P⟩_i of :func:`_gradient_corrected` (both components)."""
+    pmin = local_minimum_pressure(i, pressure, pos, kind, indptr, indices, re2)
+    gx = 0.0
+    gy = 0.0
+    cxx = 0.0
+    cxy = 0.0
+    cyy = 0.0
+    for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
+        j = nb.uint64(indices[k])
+        if kind[j] == DUMMY:
+            continue
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        r2 = dx * dx + dy * dy
+        if r2 >= re2:
+            continue
+        if given:
+            w = w_pair[k] if r2 > 0.0 else 0.0
+        else:
+            w = re / math.sqrt(r2) - 1.0 if r2 > 0.0 else 0.0
+        if w == 0.0:
+            continue
+        wr = w / r2                  # one division per pair for the four sums
+        f = (pressure[j] - pmin) * wr
+        gx += f * dx
+        gy += f * dy
+        cxx += wr * dx * dx
+        cxy += wr * dx * dy
+        cyy += wr * dy * dy
+    s = 2.0 / n0
+    gx *= s
+    gy *= s
+    cxx *= s
+    cxy *= s
+    cyy *= s
+    det = cxx * cyy - cxy * cxy
+    if det > det_min:
+        return (cyy * gx - cxy * gy) / det, (-cxy * gx + cxx * gy) / det
+    return gx, gy
+
+
 @nb.njit(cache=True)
 def _gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min, w_pair):
     """Minimum-pressure gradient with the first-order correction matrix [Pa m-1], FLUID only.
@@ -137,47 +181,8 @@ def _gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min, w
     for i in range(n):
         if kind[i] != FLUID:
             continue
-        pmin = local_minimum_pressure(i, pressure, pos, kind, indptr, indices, re2)
-        gx = 0.0
-        gy = 0.0
-        cxx = 0.0
-        cxy = 0.0
-        cyy = 0.0
-        for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
-            j = nb.uint64(indices[k])
-            if kind[j] == DUMMY:
-                continue
-            dx = pos[j, 0] - pos[i, 0]
-            dy = pos[j, 1] - pos[i, 1]
-            r2 = dx * dx + dy * dy
-            if r2 >= re2:
-                continue
-            if given:
-                w = w_pair[k] if r2 > 0.0 else 0.0
-            else:
-                w = re / math.sqrt(r2) - 1.0 if r2 > 0.0 else 0.0
-            if w == 0.0:
-                continue
-            wr = w / r2                  # one division per pair for the four sums
-            f = (pressure[j] - pmin) * wr
-            gx += f * dx
-            gy += f * dy
-            cxx += wr * dx * dx
-            cxy += wr * dx * dy
-            cyy += wr * dy * dy
-        s = 2.0 / n0
-        gx *= s
-        gy *= s
-        cxx *= s
-        cxy *= s
-        cyy *= s
-        det = cxx * cyy - cxy * cxy
-        if det > det_min:
-            g[i, 0] = (cyy * gx - cxy * gy) / det
-            g[i, 1] = (-cxy * gx + cxx * gy) / det
-        else:
-            g[i, 0] = gx
-            g[i, 1] = gy
+        g[i, 0], g[i, 1] = _gradient_corrected_row(i, pressure, pos, kind, indptr, indices,
+                                                   re, n0, det_min, w_pair, given, re2)
     return g
 
 
@@ -195,3 +200,22 @@ def pressure_gradient_corrected_w(pressure, pos, kind, indptr, indices, re, n0, 
     """:func:`pressure_gradient_corrected` with the pair weights of ``re`` given, aligned
     with ``indices`` (:func:`pool.numerics.mps.filtered_density_divergence`)."""
     return _gradient_corrected(pressure, pos, kind, indptr, indices, re, n0, det_min, w_pair)
+
+
+@nb.njit(cache=True, parallel=True)
+def pressure_gradient_corrected_w_parallel(pressure, pos, kind, indptr, indices, re, n0,
+                                           det_min, w_pair):
+    """:func:`pressure_gradient_corrected_w` over numba's threads (gather: bitwise the
+    serial result)."""
+    n = pos.shape[0]
+    g = np.zeros((n, 2))
+    re2 = re * re
+    given = w_pair.shape[0] > 0
+    for i in nb.prange(n):
+        if kind[i] != FLUID:
+            continue
+        gx, gy = _gradient_corrected_row(i, pressure, pos, kind, indptr, indices, re, n0,
+                                         det_min, w_pair, given, re2)
+        g[i, 0] = gx
+        g[i, 1] = gy
+    return g

@@ -202,6 +202,21 @@ def _neighbor_list_and_order(pos, radius):
 
 
 @nb.njit(cache=True)
+def _neighbor_list_and_order_parallel(pos, radius):
+    """:func:`_neighbor_list_and_order` with the count and fill passes over numba's threads
+    (:func:`_count_neighbors`, :func:`_fill_neighbors`: same pairs in the same order)."""
+    order, cell_start, cell, ncx, ncy = cell_sort(pos, radius)
+    counts = _count_neighbors(pos, radius, order, cell_start, cell, ncx, ncy)
+    n = pos.shape[0]
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        indptr[i + 1] = indptr[i] + counts[i]
+    indices = np.empty(indptr[n], dtype=np.int64)
+    _fill_neighbors(pos, radius, order, cell_start, cell, ncx, ncy, indptr, indices)
+    return indptr, indices, order
+
+
+@nb.njit(cache=True)
 def neighbor_list_serial(pos, radius):
     """Serial twin of :func:`pool.numerics.neighbors.neighbor_list` (same CSR layout and pairs).
 

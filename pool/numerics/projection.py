@@ -89,19 +89,32 @@ from dataclasses import dataclass, field
 import numba as nb
 import numpy as np
 
-from .collision import collision_velocity_change
+from .collision import collision_velocity_change, collision_velocity_change_parallel
 from .free_surface import detect_free_surface
-from .gradient import (pressure_gradient_corrected_w, pressure_gradient_min,
-                       pressure_gradient_symmetric)
+from .gradient import (pressure_gradient_corrected_w, pressure_gradient_corrected_w_parallel,
+                       pressure_gradient_min, pressure_gradient_symmetric)
 from .guards import check_flow_state, raise_if_bad
 from .linear_solvers import (milu0, pcg_jacobi, pcg_mdilu, pcg_mdilu_split, pcg_milu_sparse,
                              pcg_preconditioned)
 from .mps import (LATTICES, filtered_density_divergence, lattice_constants, vector_divergence,
                   vector_divergence_corrected)
-from .neighbors import _max_displacement, _neighbor_list_and_order
+from .neighbors import (_max_displacement, _neighbor_list_and_order,
+                        _neighbor_list_and_order_parallel)
 from .particles import DUMMY, FLUID, SOLID, Particles
 from .ppe import assemble_ppe, assemble_ppe_split, gather_unknowns, ppe_source, scatter_pressure
-from .viscosity import implicit_viscosity, viscous_acceleration
+from .viscosity import implicit_viscosity, viscous_acceleration, viscous_acceleration_parallel
+
+
+# particle count from which the gather kernels (neighbour search, explicit viscosity,
+# collision, pressure gradient) run over numba's threads when there are several (their
+# threaded twins give bitwise the serial results); below it a thread launch costs more
+# than it saves
+PARALLEL_MIN_PARTICLES = 10000
+
+
+def use_threads(n: int) -> bool:
+    """Whether the flow step of ``n`` particles uses the threaded kernels."""
+    return n >= PARALLEL_MIN_PARTICLES and nb.get_num_threads() > 1
 
 
 @dataclass
@@ -309,7 +322,9 @@ class FlowWorkspace:
         rebuilt = False
         if (self.ref_pos is None or self.ref_pos.shape != pos.shape
                 or _max_displacement(pos, self.ref_pos) > self.half_skin):
-            self.indptr, self.indices, self.order = _neighbor_list_and_order(pos, self.radius)
+            build = (_neighbor_list_and_order_parallel if use_threads(pos.shape[0])
+                     else _neighbor_list_and_order)
+            self.indptr, self.indices, self.order = build(pos, self.radius)
             self.ref_pos = pos.copy()
             self.n_rebuilds += 1
             rebuilt = True
@@ -413,6 +428,7 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     p = params
     n = state.n
     kind = state.kind
+    threads = use_threads(n)
     nu = _as_nu(nu, n)
     if extra_accel is None:
         extra = np.zeros((n, 2))
@@ -449,15 +465,15 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
         u2, visc_it = implicit_viscosity(u1, state.pos, kind, nu, ip, ix, p.re_lap,
                                          p.n0_lap, p.lam_lap, dt, p.visc_rtol, 200)
     else:
-        av = viscous_acceleration(state.vel, state.pos, kind, nu, ip, ix, p.re_lap,
-                                  p.n0_lap, p.lam_lap)
+        visc = viscous_acceleration_parallel if threads else viscous_acceleration
+        av = visc(state.vel, state.pos, kind, nu, ip, ix, p.re_lap, p.n0_lap, p.lam_lap)
         u2 = _add_scaled(u1, av, dt)
     # 3: temporary positions, collision guard
     r1 = _move(state.pos, u2, kind, dt)
     rebuilt |= ws.update_neighbors(r1)
     ip, ix = ws.indptr, ws.indices
-    dv = collision_velocity_change(r1, u2, kind, ip, ix, p.col_dist_factor * p.l0,
-                                   p.restitution)
+    collide = collision_velocity_change_parallel if threads else collision_velocity_change
+    dv = collide(r1, u2, kind, ip, ix, p.col_dist_factor * p.l0, p.restitution)
     u2 = _add_scaled(u2, dv, 1.0)
     r1 = _move(r1, dv, kind, dt)
     rebuilt |= ws.update_neighbors(r1)
@@ -492,8 +508,9 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     pres = scatter_pressure(x, idx, kind, p_dir, p.clamp_negative_pressure)
     # 6: pressure correction
     if p.gradient == "corrected":
-        gp = pressure_gradient_corrected_w(pres, r1, kind, jp, jx, p.re_n, p.n0_n, p.det_min,
-                                           w_n)
+        grad = (pressure_gradient_corrected_w_parallel if threads
+                else pressure_gradient_corrected_w)
+        gp = grad(pres, r1, kind, jp, jx, p.re_n, p.n0_n, p.det_min, w_n)
     elif p.gradient == "min":
         gp = pressure_gradient_min(pres, r1, kind, jp, jx, p.re_n, p.n0_n)
     else:

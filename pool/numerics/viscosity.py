@@ -43,41 +43,65 @@ def pair_viscosity(nu_i, nu_j):
     return 2.0 * nu_i * nu_j / s
 
 
+@nb.njit(cache=True, inline="always")
+def _viscous_row(i, vel, pos, kind, nu, indptr, indices, re, r2_skip):
+    """Σ_j ν_ij w_ij (u_j − u_i) of FLUID particle i (both components)."""
+    ax = 0.0
+    ay = 0.0
+    xi = pos[i, 0]
+    yi = pos[i, 1]
+    ui = vel[i, 0]
+    vi = vel[i, 1]
+    nui = nu[i]
+    for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
+        j = nb.uint64(indices[k])
+        dx = pos[j, 0] - xi
+        dy = pos[j, 1] - yi
+        r2 = dx * dx + dy * dy
+        if r2 > r2_skip:
+            continue
+        w = weight(math.sqrt(r2), re)
+        if w == 0.0:
+            continue
+        nuj = nu[j]
+        # equal viscosities: the harmonic mean is ν_i itself (no division)
+        nij = nui if (kind[j] != FLUID or nuj == nui) else pair_viscosity(nui, nuj)
+        ax += nij * w * (vel[j, 0] - ui)
+        ay += nij * w * (vel[j, 1] - vi)
+    return ax, ay
+
+
 @nb.njit(cache=True)
 def viscous_acceleration(vel, pos, kind, nu, indptr, indices, re, n0, lam):
     """Explicit viscous acceleration (N, 2) [m s-2] of FLUID particles (module docstring)."""
     n = pos.shape[0]
     a = np.zeros((n, 2))
     c = 4.0 / (n0 * lam)
-    # pairs with r² above this bound have r > re (w = 0, skipped below anyway): tested
-    # before the square root and the weight's division, which the cached list's skin
-    # pairs would otherwise pay for nothing
+    # pairs with r² above this bound have r > re (w = 0, skipped anyway): tested before
+    # the square root and the weight's division, which the cached list's skin pairs would
+    # otherwise pay for nothing
     r2_skip = re * re * (1.0 + 1e-12)
     for i in range(n):
         if kind[i] != FLUID:
             continue
-        ax = 0.0
-        ay = 0.0
-        xi = pos[i, 0]
-        yi = pos[i, 1]
-        ui = vel[i, 0]
-        vi = vel[i, 1]
-        nui = nu[i]
-        for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
-            j = nb.uint64(indices[k])
-            dx = pos[j, 0] - xi
-            dy = pos[j, 1] - yi
-            r2 = dx * dx + dy * dy
-            if r2 > r2_skip:
-                continue
-            w = weight(math.sqrt(r2), re)
-            if w == 0.0:
-                continue
-            nuj = nu[j]
-            # equal viscosities: the harmonic mean is ν_i itself (no division)
-            nij = nui if (kind[j] != FLUID or nuj == nui) else pair_viscosity(nui, nuj)
-            ax += nij * w * (vel[j, 0] - ui)
-            ay += nij * w * (vel[j, 1] - vi)
+        ax, ay = _viscous_row(i, vel, pos, kind, nu, indptr, indices, re, r2_skip)
+        a[i, 0] = c * ax
+        a[i, 1] = c * ay
+    return a
+
+
+@nb.njit(cache=True, parallel=True)
+def viscous_acceleration_parallel(vel, pos, kind, nu, indptr, indices, re, n0, lam):
+    """:func:`viscous_acceleration` over numba's threads (a gather: each particle writes
+    its own row, so the result is bitwise the serial one)."""
+    n = pos.shape[0]
+    a = np.zeros((n, 2))
+    c = 4.0 / (n0 * lam)
+    r2_skip = re * re * (1.0 + 1e-12)
+    for i in nb.prange(n):
+        if kind[i] != FLUID:
+            continue
+        ax, ay = _viscous_row(i, vel, pos, kind, nu, indptr, indices, re, r2_skip)
         a[i, 0] = c * ax
         a[i, 1] = c * ay
     return a
