@@ -436,13 +436,19 @@ def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts):
     q = np.empty(m)
     v = np.empty(m)
     it = 0
+    beta = 0.0
     while it < maxiter:
         # t = (D + U)⁻¹ D^½ dirn (backward), then w = (D + L)⁻¹ (D^½ dirn + K t) and
         # q = D^½ (t + w) (forward), fused
         # (rows of U summed from their end: the PPE's rows hold their columns in ascending
         # order, so the far, long-known t[j] come first and the t[i + 1], t[i + 2] just
-        # computed last, which lets consecutive rows overlap: ~30 % faster sweep)
+        # computed last, which lets consecutive rows overlap: ~30 % faster sweep).
+        # The new direction dirn = r̂ + β dirn of the previous iteration is formed in the
+        # same backward pass.
+        upd = it > 0
         for i in range(m - 1, -1, -1):
+            if upd:
+                dirn[i] = rh[i] + beta * dirn[i]
             acc = sq[i] * dirn[i]
             lo = nb.uint64(u_ptr[i])
             p = nb.uint64(u_ptr[i + 1])
@@ -479,8 +485,6 @@ def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts):
             ratio2 = tr / rn if rn > 0.0 else ratio2
         beta = rn / rr
         rr = rn
-        for i in range(m):
-            dirn[i] = rh[i] + beta * dirn[i]
     for i in range(m):
         v[i] = sq[i] * y[i]
     _upper_solve(u_ptr, u_idx, u_val, d, v, t)
