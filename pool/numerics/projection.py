@@ -283,6 +283,23 @@ def _move(pos, vel, kind, dt):
 
 
 @nb.njit(cache=True)
+def _update_pair(u, r, b, su, sr, kind, fluid_only):
+    """(u + su b, r + sr b): :func:`_add_scaled` of both arrays in one pass; with
+    ``fluid_only`` r moves for FLUID rows only (as :func:`_move` does)."""
+    n = u.shape[0]
+    uo = u.copy()
+    ro = r.copy()
+    for i in range(n):
+        uo[i, 0] += su * b[i, 0]
+        uo[i, 1] += su * b[i, 1]
+        if fluid_only and kind[i] != FLUID:
+            continue
+        ro[i, 0] += sr * b[i, 0]
+        ro[i, 1] += sr * b[i, 1]
+    return uo, ro
+
+
+@nb.njit(cache=True)
 def _add_scaled(a, b, s):
     """a + s b (new array)."""
     out = a.copy()
@@ -474,8 +491,7 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     ip, ix = ws.indptr, ws.indices
     collide = collision_velocity_change_parallel if threads else collision_velocity_change
     dv = collide(r1, u2, kind, ip, ix, p.col_dist_factor * p.l0, p.restitution)
-    u2 = _add_scaled(u2, dv, 1.0)
-    r1 = _move(r1, dv, kind, dt)
+    u2, r1 = _update_pair(u2, r1, dv, 1.0, dt, kind, True)
     rebuilt |= ws.update_neighbors(r1)
     ip, ix = ws.indptr, ws.indices
     # 4: pairs within re_n at r*, number density (and the plain divergence) on them in one
@@ -515,8 +531,7 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
         gp = pressure_gradient_min(pres, r1, kind, jp, jx, p.re_n, p.n0_n)
     else:
         gp = pressure_gradient_symmetric(pres, r1, kind, jp, jx, p.re_n, p.n0_n)
-    u3 = _add_scaled(u2, gp, -dt / p.rho)
-    r2 = _add_scaled(r1, gp, -dt * dt / p.rho)
+    u3, r2 = _update_pair(u2, r1, gp, -dt / p.rho, -dt * dt / p.rho, kind, False)
     # 7: guard and commit
     code, bad = check_flow_state(r2, u3, pres, kind, nd, p.n0_n, p.n_max_ratio, dom,
                                  p.u_max_guard)
