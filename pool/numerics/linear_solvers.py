@@ -325,15 +325,24 @@ def modified_dilu_diagonal(diag, l_ptr, l_idx, l_val, u_ptr, u_val, omega):
         s[k] = t
     d = np.empty(m)
     for i in range(m):
-        di = diag[i]
-        for p in range(nb.uint64(l_ptr[i]), nb.uint64(l_ptr[i + 1])):
-            k = nb.uint64(l_idx[p])
-            a = l_val[p]
-            di -= (a * a + omega * a * (s[k] - a)) / d[k]
-        if not di > 1e-3 * diag[i]:
-            di = diag[i]
-        d[i] = di
+        d[i] = mdilu_row_diagonal(diag[i], l_idx, l_val, l_ptr[i], l_ptr[i + 1], s, d, omega)
     return d
+
+
+@nb.njit(cache=True, inline="always")
+def mdilu_row_diagonal(diag_i, l_idx, l_val, lo, hi, s, d, omega):
+    """d_i of :func:`modified_dilu_diagonal` from row i's strictly lower entries
+    ``l_idx/l_val[lo:hi]``, the upper row sums ``s`` and the d_k of the rows before; the
+    one formula that function and :func:`pool.numerics.ppe.assemble_ppe_split` (which
+    forms D row by row in its pass) share."""
+    di = diag_i
+    for p in range(nb.uint64(lo), nb.uint64(hi)):
+        k = nb.uint64(l_idx[p])
+        a = l_val[p]
+        di -= (a * a + omega * a * (s[k] - a)) / d[k]
+    if not di > 1e-3 * diag_i:
+        di = diag_i
+    return di
 
 
 @nb.njit(cache=True)
@@ -392,14 +401,17 @@ def pcg_mdilu(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega):
     if it does not. Returns ``(x, iterations, relative_residual)``.
     """
     parts = split_strict_triangles(a_ptr, a_idx, a_val)
-    return pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts)
+    return pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts,
+                           np.empty(0))
 
 
 @nb.njit(cache=True)
-def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts):
+def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts, d_given):
     """:func:`pcg_mdilu` with the split of A given: ``parts = (diag, l_ptr, l_idx, l_val,
     u_ptr, u_idx, u_val)`` of :func:`split_strict_triangles` (or of
-    :func:`pool.numerics.ppe.assemble_ppe_split`, which writes it in the assembly pass).
+    :func:`pool.numerics.ppe.assemble_ppe_split`, which writes it in the assembly pass),
+    and ``d_given`` the modified D-ILU diagonal of ``omega`` for it
+    (:func:`modified_dilu_diagonal`; an empty array: computed here).
     Same iterates, stopping rule and return value."""
     diag, l_ptr, l_idx, l_val, u_ptr, u_idx, u_val = parts
     m = b.shape[0]
@@ -414,7 +426,10 @@ def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts):
     r0n2 = _true_residual2(a_ptr, a_idx, a_val, b, x, work)
     if r0n2 <= tol2:
         return x, 0, math.sqrt(r0n2) / bnorm
-    d = modified_dilu_diagonal(diag, l_ptr, l_idx, l_val, u_ptr, u_val, omega)
+    if d_given.shape[0] == m:
+        d = d_given
+    else:
+        d = modified_dilu_diagonal(diag, l_ptr, l_idx, l_val, u_ptr, u_val, omega)
     sq = np.empty(m)
     kk = np.empty(m)
     for i in range(m):

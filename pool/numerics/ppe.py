@@ -35,6 +35,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .linear_solvers import mdilu_row_diagonal
 from .mps import weight
 from .particles import DUMMY
 
@@ -101,12 +102,13 @@ def csr_row_pointer(pos, indptr, indices, idx, m, re):
 
 @nb.njit(cache=True)
 def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam, rho,
-              alpha, dt, order, split, w_pair):
+              alpha, dt, order, split, w_pair, omega):
     """Kernel of :func:`assemble_ppe` and :func:`assemble_ppe_split` (``split``: also
     write the diagonal and the strictly lower and upper parts, else those are empty;
     ``w_pair``: the pair weights w(r_ij; re) aligned with ``indices``, −1 for the pairs
     not closer than re, as :func:`pool.numerics.mps.filtered_density_divergence` gives
-    them, or empty: computed here)."""
+    them, or empty: computed here; with ``split`` also the modified D-ILU diagonal of
+    ``omega``, row by row as the rows are written in increasing order)."""
     n = pos.shape[0]
     idx, m = ppe_unknowns(kind, surface, order)
     c = 4.0 / (n0 * lam * rho)  # 2 d / (n0 λ ρ), d = 2
@@ -127,6 +129,8 @@ def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, 
     l_val = np.empty(scap)
     u_idx = np.empty(scap, dtype=np.int64)
     u_val = np.empty(scap)
+    usum = np.empty(m if split else 0)
+    d_ilu = np.empty(m if split else 0)
     re2 = re * re
     given = w_pair.shape[0] > 0
     p = 0
@@ -142,6 +146,7 @@ def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, 
         p += 1
         diag = shift
         rhs = source[i]
+        su = 0.0
         for k in range(nb.uint64(indptr[i]), nb.uint64(indptr[i + 1])):
             j = nb.uint64(indices[k])
             if kind[j] == DUMMY:
@@ -173,6 +178,7 @@ def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, 
                         u_idx[pu] = col
                         u_val[pu] = v
                         pu += 1
+                        su += v
             else:
                 rhs += c * w * p_dirichlet[j]
         a_val[d_at] = diag
@@ -182,8 +188,11 @@ def _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, 
             diag_out[r] = diag
             l_ptr[r + 1] = pl
             u_ptr[r + 1] = pu
+            usum[r] = su
+            d_ilu[r] = mdilu_row_diagonal(diag, l_idx, l_val, l_ptr[r], pl, usum, d_ilu,
+                                          omega)
     return (idx, a_ptr, a_idx[:p], a_val[:p], b, diag_out, l_ptr, l_idx[:pl], l_val[:pl],
-            u_ptr, u_idx[:pu], u_val[:pu])
+            u_ptr, u_idx[:pu], u_val[:pu], d_ilu)
 
 
 @nb.njit(cache=True)
@@ -202,13 +211,13 @@ def assemble_ppe(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n
     Diagonal first in each row, off-diagonals in neighbour-list order.
     """
     out = _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
-                    rho, alpha, dt, order, False, np.empty(0))
+                    rho, alpha, dt, order, False, np.empty(0), 0.0)
     return out[0], out[1], out[2], out[3], out[4]
 
 
 @nb.njit(cache=True)
 def assemble_ppe_split(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
-                       rho, alpha, dt, order, w_pair):
+                       rho, alpha, dt, order, w_pair, omega):
     """:func:`assemble_ppe` that also returns the split the modified D-ILU solver needs,
     written in the same pass: ``(idx, a_ptr, a_idx, a_val, b, (diag, l_ptr, l_idx, l_val,
     u_ptr, u_idx, u_val))`` with the parts exactly as
@@ -216,11 +225,14 @@ def assemble_ppe_split(pos, kind, surface, p_dirichlet, source, indptr, indices,
     matrix (same entries, same order), for
     :func:`pool.numerics.linear_solvers.pcg_mdilu_split`. ``w_pair``: the pair weights
     of ``re`` aligned with ``indices`` (−1: not a pair within re) from
-    :func:`pool.numerics.mps.filtered_density_divergence`, or an empty array."""
+    :func:`pool.numerics.mps.filtered_density_divergence`, or an empty array. Also
+    returns, last, the modified D-ILU diagonal of ``omega``
+    (:func:`pool.numerics.linear_solvers.modified_dilu_diagonal`, bitwise), formed row by
+    row in the same pass."""
     out = _assemble(pos, kind, surface, p_dirichlet, source, indptr, indices, re, n0, lam,
-                    rho, alpha, dt, order, True, w_pair)
+                    rho, alpha, dt, order, True, w_pair, omega)
     return (out[0], out[1], out[2], out[3], out[4],
-            (out[5], out[6], out[7], out[8], out[9], out[10], out[11]))
+            (out[5], out[6], out[7], out[8], out[9], out[10], out[11]), out[12])
 
 
 @nb.njit(cache=True)

@@ -408,14 +408,14 @@ def solve_ppe(a_ptr, a_idx, a_val, b, x0, idx, p, ws, parts=None):
     ``p.ppe_preconditioner`` names (relative tolerance ``p.ppe_rtol`` on the true residual,
     warm start ``x0``). For "milu" the MILU(0) factors are kept in ``ws.milu_cache`` and
     reused for up to ``p.milu_reuse_steps`` solves while the unknown set ``idx`` is
-    unchanged. ``parts``: for "mdilu", the split of A from
-    :func:`pool.numerics.ppe.assemble_ppe_split` (None: split here).
+    unchanged. ``parts``: for "mdilu", the split of A and its modified D-ILU diagonal,
+    ``(split, d)`` from :func:`pool.numerics.ppe.assemble_ppe_split` (None: split here).
     Returns ``(x, iterations, relative_residual)``.
     """
     if p.ppe_preconditioner == "mdilu":
         if parts is not None:
             return pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, p.ppe_rtol, p.ppe_maxiter,
-                                   p.mdilu_omega, parts)
+                                   p.mdilu_omega, parts[0], parts[1])
         return pcg_mdilu(a_ptr, a_idx, a_val, b, x0, p.ppe_rtol, p.ppe_maxiter, p.mdilu_omega)
     if p.ppe_preconditioner == "milu_sparse":
         return pcg_milu_sparse(a_ptr, a_idx, a_val, b, x0, p.ppe_rtol, p.ppe_maxiter,
@@ -510,9 +510,10 @@ def flow_step(state: Particles, params: FlowParams, dt: float, ws: FlowWorkspace
     t_asm = time.perf_counter()
     parts = None
     if p.ppe_preconditioner == "mdilu":    # the solver's split written in the same pass
-        idx, a_ptr, a_idx, a_val, b, parts = assemble_ppe_split(
+        idx, a_ptr, a_idx, a_val, b, parts, d_ilu = assemble_ppe_split(
             r1, kind, surf, p_dir, src, ip, ix, p.re_lap, p.n0_lap, p.lam_lap, p.rho,
-            p.compressibility, dt, ws.order, w_lap)
+            p.compressibility, dt, ws.order, w_lap, p.mdilu_omega)
+        parts = (parts, d_ilu)
     else:
         idx, a_ptr, a_idx, a_val, b = assemble_ppe(r1, kind, surf, p_dir, src, ip, ix,
                                                    p.re_lap, p.n0_lap, p.lam_lap, p.rho,
