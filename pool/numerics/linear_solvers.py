@@ -358,15 +358,11 @@ def _lower_solve(l_ptr, l_idx, l_val, d, v, out):
 
 @nb.njit(cache=True)
 def _upper_solve(u_ptr, u_idx, u_val, d, v, out):
-    """out = (D + U)⁻¹ v (backward substitution; each row summed from its end, see
-    :func:`pcg_mdilu_split`)."""
+    """out = (D + U)⁻¹ v (backward substitution)."""
     m = d.shape[0]
     for i in range(m - 1, -1, -1):
         s = v[i]
-        lo = nb.uint64(u_ptr[i])
-        p = nb.uint64(u_ptr[i + 1])
-        while p > lo:
-            p -= nb.uint64(1)
+        for p in range(nb.uint64(u_ptr[i]), nb.uint64(u_ptr[i + 1])):
             s -= u_val[p] * out[nb.uint64(u_idx[p])]
         out[i] = s / d[i]
 
@@ -455,9 +451,6 @@ def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts, d_g
     while it < maxiter:
         # t = (D + U)⁻¹ D^½ dirn (backward), then w = (D + L)⁻¹ (D^½ dirn + K t) and
         # q = D^½ (t + w) (forward), fused
-        # (rows of U summed from their end: the PPE's rows hold their columns in ascending
-        # order, so the far, long-known t[j] come first and the t[i + 1], t[i + 2] just
-        # computed last, which lets consecutive rows overlap: ~30 % faster sweep).
         # The new direction dirn = r̂ + β dirn of the previous iteration is formed in the
         # same backward pass.
         upd = it > 0
@@ -465,10 +458,7 @@ def pcg_mdilu_split(a_ptr, a_idx, a_val, b, x0, rtol, maxiter, omega, parts, d_g
             if upd:
                 dirn[i] = rh[i] + beta * dirn[i]
             acc = sq[i] * dirn[i]
-            lo = nb.uint64(u_ptr[i])
-            p = nb.uint64(u_ptr[i + 1])
-            while p > lo:
-                p -= nb.uint64(1)
+            for p in range(nb.uint64(u_ptr[i]), nb.uint64(u_ptr[i + 1])):
                 acc -= u_val[p] * t[nb.uint64(u_idx[p])]
             t[i] = acc / d[i]
         dq = 0.0
