@@ -234,6 +234,26 @@ def normal_and_delta(grad_c, condensed, l0, d_flat, lo, hi):
     return normal, delta, band
 
 
+@nb.njit(cache=True, inline="always")
+def outward_cone_empty(i, pos, blocks, indptr, indices, ox, oy, radius, cos_half):
+    """True if no neighbour j of particle i with ``blocks[j] != 0`` lies within ``radius``
+    [m] inside the cone of half-angle arccos(``cos_half``) around the unit direction
+    (ox, oy): the geometric outermost test, shared with the paper model's
+    (:func:`pool.physics.surface_tension.outermost_surface`)."""
+    for k in range(indptr[i], indptr[i + 1]):
+        j = indices[k]
+        if j == i or blocks[j] == 0:
+            continue
+        dx = pos[j, 0] - pos[i, 0]
+        dy = pos[j, 1] - pos[i, 1]
+        r = math.sqrt(dx * dx + dy * dy)
+        if r >= radius or r == 0.0:
+            continue
+        if dx * ox + dy * oy > cos_half * r:
+            return False
+    return True
+
+
 @nb.njit(cache=True)
 def outermost_particles(pos, condensed, normal, band, indptr, indices, radius, cos_half):
     """1 for band particles with no condensed neighbour within ``radius`` [m] inside the
@@ -241,24 +261,9 @@ def outermost_particles(pos, condensed, normal, band, indptr, indices, radius, c
     surface line of :func:`height_function_curvature` (int8)."""
     n = pos.shape[0]
     out = np.zeros(n, dtype=np.int8)
-    r2 = radius * radius
     for i in range(n):
-        if band[i] == 0:
-            continue
-        free = True
-        for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
-            if j == i or condensed[j] == 0:
-                continue
-            dx = pos[j, 0] - pos[i, 0]
-            dy = pos[j, 1] - pos[i, 1]
-            d2 = dx * dx + dy * dy
-            if d2 >= r2 or d2 == 0.0:
-                continue
-            if dx * normal[i, 0] + dy * normal[i, 1] > cos_half * math.sqrt(d2):
-                free = False
-                break
-        if free:
+        if band[i] != 0 and outward_cone_empty(i, pos, condensed, indptr, indices,
+                                               normal[i, 0], normal[i, 1], radius, cos_half):
             out[i] = 1
     return out
 

@@ -69,6 +69,7 @@ import numba as nb
 import numpy as np
 
 from ..numerics.free_surface import weighted_direction_sum
+from ..numerics.interface import outward_cone_empty
 from ..numerics.particles import DUMMY, FLUID, WALL
 
 DELTA_S_PAPER = 0.4
@@ -192,6 +193,11 @@ def outermost_surface(pos, kind, nd, normal, indptr, indices, n0, beta, re_cone,
     n = pos.shape[0]
     flag = np.zeros(n, dtype=np.int8)
     cmin = math.cos(cone_half_angle)
+    blocks = np.ones(n, dtype=np.int8)
+    if not walls_block:
+        for j in range(n):
+            if kind[j] == WALL or kind[j] == DUMMY:
+                blocks[j] = 0
     for i in range(n):
         if kind[i] != FLUID or nd[i] >= beta * n0:
             continue
@@ -199,20 +205,8 @@ def outermost_surface(pos, kind, nd, normal, indptr, indices, n0, beta, re_cone,
         ny = normal[i, 1]
         if nx == 0.0 and ny == 0.0:
             continue
-        empty = True
-        for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
-            if not walls_block and (kind[j] == WALL or kind[j] == DUMMY):
-                continue
-            dx = pos[j, 0] - pos[i, 0]
-            dy = pos[j, 1] - pos[i, 1]
-            r = math.sqrt(dx * dx + dy * dy)
-            if r >= re_cone or r == 0.0:
-                continue
-            if -(dx * nx + dy * ny) > cmin * r:
-                empty = False
-                break
-        if empty:
+        # the cone opens along the outward direction −n_i
+        if outward_cone_empty(i, pos, blocks, indptr, indices, -nx, -ny, re_cone, cmin):
             flag[i] = 1
     return flag
 
